@@ -1,0 +1,66 @@
+# lumiflow: an experiment harness and test oracle for classic graphics algorithms.
+#
+# Architecture (one CMake library per folder):
+#   solvers/core    math, random numbers, images, JSON parameter reading, atomic files
+#   solvers/render  ray tracing (Whitted, roulette, dielectrics, path tracing)
+#   solvers/euler   grid smoke (MAC grid, advection, projection, Poisson solvers)
+#   solvers/sph     particle fluids (neighbour search, kernels, Tait EOS, walls)
+#   harness         experiment specs, sweeps, run store, goldens, progress, provenance
+#   app             the `lumiflow` command line
+#   tests, bench    GoogleTest suites (ctest) and Google Benchmark programs
+cmake_minimum_required(VERSION 3.25)
+project(lumiflow VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(LUMIFLOW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LUMIFLOW_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(LUMIFLOW_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Numerics: no fast-math, and no FMA contraction, so that results are the same bits
+# whatever the compiler decides to fuse (determinism across builds of the same source).
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+# GCC 12 reports false positives of these two inside nlohmann-json and libstdc++ headers.
+add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
+if(LUMIFLOW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Debian's Python modules (pandas, matplotlib) import only under the system interpreter.
+set(LUMIFLOW_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with pandas and matplotlib")
+
+include(cmake/BuildInfo.cmake)
+include(cmake/EmbedFiles.cmake)
+
+add_subdirectory(solvers/core)
+add_subdirectory(harness)
+add_subdirectory(solvers/render)
+add_subdirectory(solvers/euler)
+add_subdirectory(solvers/sph)
+add_subdirectory(app)
+
+if(LUMIFLOW_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(LUMIFLOW_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

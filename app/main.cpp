@@ -1,0 +1,240 @@
+// lumiflow: runs declarative experiments, checks goldens, plans cluster runs.
+//
+//   lumiflow run SPEC... [--scale quick|full] [--out DIR] [--threads N] [--force] [--case LABEL]
+//   lumiflow validate SPEC...
+//   lumiflow list [--solvers]
+//   lumiflow golden check|update [SPEC...]
+//   lumiflow plan SPEC [--scale quick|full] [--out DIR]
+//
+// Exit status: 0 success, 1 a case or golden check failed, 2 bad input (spec or usage).
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+
+#include "app/register_solvers.h"
+#include "harness/build_info.h"
+#include "harness/golden.h"
+#include "harness/runner.h"
+
+namespace fs = std::filesystem;
+using namespace lumiflow;
+using namespace lumiflow::harness;
+
+namespace {
+
+fs::path default_experiments_dir() {
+  if (fs::is_directory("experiments")) return "experiments";
+  return fs::path(LUMIFLOW_SOURCE_DIR) / "experiments";
+}
+
+// Spec files of the shipped experiments: experiments/<family>/<name>.json.
+std::vector<fs::path> shipped_specs(const fs::path& root) {
+  std::vector<fs::path> out;
+  if (!fs::is_directory(root)) return out;
+  for (const auto& family : fs::directory_iterator(root)) {
+    const std::string name = family.path().filename().string();
+    if (!family.is_directory() || name == "schema" || name == "scenes") continue;
+    for (const auto& f : fs::directory_iterator(family.path()))
+      if (f.is_regular_file() && f.path().extension() == ".json") out.push_back(f.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Each argument is a spec file or a directory of them.
+std::vector<fs::path> expand_spec_args(const std::vector<std::string>& args) {
+  std::vector<fs::path> out;
+  for (const auto& a : args) {
+    if (fs::is_directory(a)) {
+      auto more = shipped_specs(a);
+      if (more.empty())
+        for (const auto& f : fs::directory_iterator(a))
+          if (f.path().extension() == ".json") more.push_back(f.path());
+      std::sort(more.begin(), more.end());
+      out.insert(out.end(), more.begin(), more.end());
+    } else {
+      out.emplace_back(a);
+    }
+  }
+  return out;
+}
+
+std::string version_string() {
+  const BuildInfo& b = build_info();
+  return fmt::format("lumiflow {} (commit {}{}, {} build, {})", b.version, b.git_commit.substr(0, 12),
+                     b.git_dirty ? ", dirty" : "", b.build_type, b.compiler);
+}
+
+std::string shell_quote(const std::string& s) {
+  if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=+,") == std::string::npos)
+    return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+int cmd_golden(const std::string& action, const std::vector<std::string>& spec_args, RunOptions options,
+               const fs::path& golden_root, const SolverRegistry& registry, const fs::path& experiments_dir) {
+  const auto specs = spec_args.empty() ? shipped_specs(experiments_dir) : expand_spec_args(spec_args);
+  options.scale = "quick";  // goldens are defined at the quick scale
+  const auto loaded = load_experiments(specs, options.scale, registry);
+  // Only the cases that the goldens cover are run.
+  std::vector<LoadedExperiment> covered;
+  for (const auto& l : loaded) {
+    LoadedExperiment c{l.experiment, {}};
+    for (const auto& cs : l.cases)
+      if (golden_covers(l.experiment, cs)) c.cases.push_back(cs);
+    covered.push_back(std::move(c));
+  }
+  const RunSummary run = run_experiments(covered, registry, options, std::cerr);
+  int failures = run.failed;
+  int checked = 0, updated = 0;
+  for (const auto& l : covered) {
+    const Experiment& e = l.experiment;
+    if (!e.golden.contains("metrics") && !e.golden.contains("images")) {
+      std::cout << fmt::format("FAIL {}: declares no golden checks (add a \"golden\" section)\n", e.name);
+      ++failures;
+      continue;
+    }
+    for (const auto& c : l.cases) {
+      const fs::path dir = case_directory(options, e, c);
+      if (!case_is_complete(dir)) continue;  // its failure is already counted
+      const GoldenReport report = check_golden(e, c, dir, golden_root);
+      ++checked;
+      if (action == "update") {
+        if (report.pass()) continue;
+        std::cout << update_golden(e, c, dir, golden_root, report);
+        ++updated;
+        continue;
+      }
+      if (report.golden_missing) {
+        std::cout << fmt::format("FAIL {}/{}: golden missing ({}); `lumiflow golden update {}` writes it\n", e.name,
+                                 c.label, report.golden_file.string(), e.file.string());
+        ++failures;
+        continue;
+      }
+      std::cout << fmt::format("{} {}/{}\n", report.pass() ? "ok  " : "FAIL", e.name, c.label);
+      for (const auto& check : report.checks)
+        if (!check.pass || !report.pass()) std::cout << fmt::format("    {} {}: {}\n", check.pass ? "ok  " : "FAIL", check.what, check.detail);
+      failures += !report.pass();
+    }
+  }
+  if (action == "update") std::cout << fmt::format("{} golden record(s) rewritten, {} unchanged\n", updated, checked - updated);
+  else std::cout << fmt::format("{} case(s) checked, {} failure(s)\n", checked, failures);
+  return failures ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lumiflow: reproducible experiments and test oracles for graphics algorithms"};
+  app.set_version_flag("--version", version_string());
+  app.require_subcommand(1);
+
+  RunOptions options;
+  std::vector<std::string> specs;
+  std::string only_case;
+  fs::path golden_root = "golden";
+  fs::path experiments_dir = default_experiments_dir();
+  bool list_solvers = false;
+  std::string golden_action;
+
+  auto add_run_options = [&](CLI::App* sub, bool with_scale) {
+    if (with_scale) sub->add_option("--scale", options.scale, "quick (tests, main job) or full")->check(CLI::IsMember({"quick", "full"}));
+    sub->add_option("--out", options.out_dir, "run store directory")->capture_default_str();
+    sub->add_option("--threads", options.threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    sub->add_flag("--quiet", options.quiet, "no progress on stderr");
+  };
+
+  auto* run = app.add_subcommand("run", "run experiments (each case is skipped when already complete)");
+  run->add_option("specs", specs, "experiment spec files or directories")->required();
+  add_run_options(run, true);
+  run->add_flag("--force", options.force, "recompute complete cases");
+  run->add_option("--case", only_case, "run only the case with this label");
+
+  auto* validate = app.add_subcommand("validate", "check spec files and every case's parameters; run nothing");
+  validate->add_option("specs", specs, "experiment spec files or directories")->required();
+  validate->add_option("--scale", options.scale, "scale to expand")->check(CLI::IsMember({"quick", "full"}));
+
+  auto* list = app.add_subcommand("list", "the shipped experiments and what each reproduces");
+  list->add_flag("--solvers", list_solvers, "list the registered solvers instead");
+  list->add_option("--experiments", experiments_dir, "experiments directory");
+
+  auto* golden = app.add_subcommand("golden", "compare quick-scale results with golden/, or rewrite failing goldens");
+  golden->add_option("action", golden_action, "check or update")->required()->check(CLI::IsMember({"check", "update"}));
+  golden->add_option("specs", specs, "spec files or directories (default: all shipped)");
+  golden->add_option("--golden-dir", golden_root, "golden records directory")->capture_default_str();
+  golden->add_option("--experiments", experiments_dir, "experiments directory");
+  add_run_options(golden, false);
+
+  auto* plan = app.add_subcommand("plan", "print one shell command per case (for GNU parallel or a job array)");
+  plan->add_option("specs", specs, "experiment spec files")->required();
+  plan->add_option("--scale", options.scale, "quick or full")->check(CLI::IsMember({"quick", "full"}));
+  plan->add_option("--out", options.out_dir, "run store directory")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    const SolverRegistry registry = make_registry();
+    if (run->parsed()) {
+      const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry);
+      if (!only_case.empty()) {
+        bool found = false;
+        for (const auto& l : loaded)
+          for (const auto& c : l.cases) found |= c.label == only_case;
+        if (!found) {
+          std::cerr << "error: no case labelled '" << only_case << "' (see `lumiflow plan`)\n";
+          return 2;
+        }
+      }
+      const RunSummary s = run_experiments(loaded, registry, options, std::cout, only_case);
+      std::cout << fmt::format("{} computed, {} skipped (complete), {} failed\n", s.computed, s.skipped, s.failed);
+      for (const auto& f : s.failures) std::cerr << "error: " << f << "\n";
+      return s.failed ? 1 : 0;
+    }
+    if (validate->parsed()) {
+      const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry);
+      for (const auto& l : loaded)
+        std::cout << fmt::format("ok {} ({} case(s) at the {} scale)\n", l.experiment.file.string(), l.cases.size(), options.scale);
+      return 0;
+    }
+    if (list->parsed()) {
+      if (list_solvers) {
+        for (const auto* s : registry.all())
+          std::cout << fmt::format("{:<24} {:<7} v{:<3} {}\n", s->name, s->family, s->version, s->summary);
+        return 0;
+      }
+      for (const auto& f : shipped_specs(experiments_dir)) {
+        const Experiment e = load_experiment(f);
+        std::cout << fmt::format("{:<44} {:<26} {}\n", fs::relative(f, experiments_dir.parent_path().empty() ? "." : experiments_dir.parent_path()).string(),
+                                 e.reproduces, e.title);
+      }
+      return 0;
+    }
+    if (golden->parsed()) return cmd_golden(golden_action, specs, options, golden_root, registry, experiments_dir);
+    if (plan->parsed()) {
+      const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry);
+      for (const auto& l : loaded)
+        for (const auto& c : l.cases)
+          std::cout << fmt::format("{} run {} --scale {} --out {} --case {} --threads 1 --quiet\n", shell_quote(argv[0]),
+                                   shell_quote(l.experiment.file.string()), options.scale,
+                                   shell_quote(options.out_dir.string()), shell_quote(c.label));
+      return 0;
+    }
+  } catch (const SpecError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

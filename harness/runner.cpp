@@ -1,0 +1,46 @@
+#include "harness/runner.h"
+
+#include <fmt/format.h>
+
+namespace lumiflow::harness {
+
+std::vector<LoadedExperiment> load_experiments(const std::vector<std::filesystem::path>& specs,
+                                               const std::string& scale, const SolverRegistry& registry) {
+  std::vector<LoadedExperiment> out;
+  for (const auto& spec : specs) {
+    LoadedExperiment l{load_experiment(spec), {}};
+    l.cases = expand_cases(l.experiment, scale, registry);
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+RunSummary run_experiments(const std::vector<LoadedExperiment>& experiments, const SolverRegistry& registry,
+                           const RunOptions& options, std::ostream& log, const std::string& only_case) {
+  RunSummary summary;
+  int total = 0;
+  for (const auto& l : experiments)
+    for (const auto& c : l.cases) total += only_case.empty() || c.label == only_case;
+  Progress progress(!options.quiet && Progress::stderr_is_terminal());
+  int index = 0;
+  for (const auto& l : experiments) {
+    for (const auto& c : l.cases) {
+      if (!only_case.empty() && c.label != only_case) continue;
+      const CaseResult r = run_case(l.experiment, c, registry, options, progress, index++, total);
+      const char* status = r.status == CaseStatus::Computed ? "done   " : r.status == CaseStatus::Skipped ? "skipped" : "FAILED ";
+      log << fmt::format("{} {}/{} [{}] {}\n", status, l.experiment.name, c.label, c.id, r.message);
+      log.flush();
+      switch (r.status) {
+        case CaseStatus::Computed: ++summary.computed; break;
+        case CaseStatus::Skipped: ++summary.skipped; break;
+        case CaseStatus::Failed:
+          ++summary.failed;
+          summary.failures.push_back(fmt::format("{}/{}: {}", l.experiment.name, c.label, r.message));
+          break;
+      }
+    }
+  }
+  return summary;
+}
+
+}  // namespace lumiflow::harness

@@ -1,0 +1,112 @@
+// The plug-in interface between the harness and the solvers.
+//
+// A solver is a name, a version, a parameter struct and a run function:
+//
+//   struct MyParams {                       // plain struct, documented defaults and units
+//     int spp = 16;                         // samples per pixel
+//     void read(ParamReader& r) { r.get("spp", spp); r.check("spp", spp > 0, "a positive integer"); r.finish(); }
+//   };
+//   void run_my(const MyParams& p, CaseContext& ctx) { ...; ctx.out.metric("rmse", e); }
+//   registry.add(make_solver<MyParams>("my_solver", "render", 1, "what it computes", run_my));
+//
+// The harness validates every case's parameters (by reading them) before anything runs,
+// gives the run function its outputs and progress, and writes the run store. Bump the
+// version whenever a change alters results: it is part of every case id.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/csv.h"
+#include "core/image.h"
+#include "core/param_reader.h"
+#include "harness/progress.h"
+
+namespace lumiflow::harness {
+
+// How an image's values become PNG bytes (the PFM always holds the raw values).
+enum class Display { Linear, Sqrt, Srgb };
+
+// Everything a case produces. Metrics, series and images are deterministic results (same
+// bits for any thread count); timings are not, and go to a file of their own.
+class CaseOutputs {
+ public:
+  void metric(const std::string& name, double value);
+  void timing(const std::string& name, double seconds);
+  void series(const std::string& name, Series series);
+  void image(const std::string& name, Image image, Display display = Display::Linear);
+  // A Monte Carlo image with the per-pixel variance of its mean, for statistical goldens.
+  void image_with_variance(const std::string& name, Image mean, Image variance_of_mean,
+                           Display display = Display::Linear);
+
+  struct ImageEntry {
+    Image image;
+    Image variance;  // empty unless given
+    Display display = Display::Linear;
+  };
+  const std::map<std::string, double>& metrics() const { return metrics_; }
+  const std::map<std::string, double>& timings() const { return timings_; }
+  const std::map<std::string, Series>& all_series() const { return series_; }
+  const std::map<std::string, ImageEntry>& images() const { return images_; }
+
+ private:
+  static void check_name(const std::string& name);
+  std::map<std::string, double> metrics_;
+  std::map<std::string, double> timings_;
+  std::map<std::string, Series> series_;
+  std::map<std::string, ImageEntry> images_;
+};
+
+struct CaseContext {
+  int threads = 1;                    // the OpenMP thread count is already set to this
+  std::uint64_t seed = 0;             // base seed of the experiment
+  std::string scale = "quick";        // "quick" or "full"
+  std::filesystem::path spec_dir;     // directory of the spec file
+  CaseOutputs& out;
+  Progress& progress;
+};
+
+struct SolverInfo {
+  std::string name;
+  std::string family;
+  int version = 1;
+  std::string summary;
+  std::function<void(ParamReader&)> validate;
+  std::function<void(ParamReader&, CaseContext&)> run;
+};
+
+template <class Params>
+SolverInfo make_solver(std::string name, std::string family, int version, std::string summary,
+                       void (*run)(const Params&, CaseContext&)) {
+  SolverInfo info;
+  info.name = std::move(name);
+  info.family = std::move(family);
+  info.version = version;
+  info.summary = std::move(summary);
+  info.validate = [](ParamReader& r) {
+    Params p;
+    p.read(r);
+  };
+  info.run = [run](ParamReader& r, CaseContext& ctx) {
+    Params p;
+    p.read(r);
+    run(p, ctx);
+  };
+  return info;
+}
+
+// Built once by the program (see app/register_solvers.cpp) and passed down; not a global.
+class SolverRegistry {
+ public:
+  void add(SolverInfo info);
+  const SolverInfo* find(const std::string& name) const;
+  std::vector<const SolverInfo*> all() const;
+
+ private:
+  std::map<std::string, SolverInfo> solvers_;
+};
+
+}  // namespace lumiflow::harness

@@ -1,0 +1,256 @@
+#include "harness/spec.h"
+
+#include <fmt/format.h>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validation_results.hpp>
+#include <valijson/validator.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/sha256.h"
+
+namespace lumiflow::harness {
+
+std::string_view embedded_schema(std::string_view name);  // generated (cmake/EmbedFiles.cmake)
+
+namespace fs = std::filesystem;
+
+SpecError::SpecError(const fs::path& file, const std::string& pointer, const std::string& message)
+    : std::runtime_error(file.string() + ": " + (pointer.empty() ? "/" : pointer) + ": " + message),
+      pointer_(pointer) {}
+
+Json parse_json_file(const fs::path& file) {
+  std::string text;
+  try {
+    text = read_file(file);
+  } catch (const std::exception&) {
+    throw SpecError(file, "", "cannot read the file");
+  }
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // Turn the byte offset into a line and column for the message.
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
+    }
+    std::string what = e.what();
+    const auto pos = what.find("syntax error");
+    throw SpecError(file, "", fmt::format("invalid JSON at line {}, column {}: {}", line, col,
+                                          pos == std::string::npos ? what : what.substr(pos)));
+  }
+}
+
+namespace {
+
+// valijson's context ["<root>", "[sweep]", "[spp]", "[0]"] -> "/sweep/spp/0".
+std::string context_to_pointer(const std::vector<std::string>& context) {
+  std::string out;
+  for (std::size_t i = 1; i < context.size(); ++i) {
+    std::string part = context[i];
+    if (part.size() >= 2 && part.front() == '[' && part.back() == ']') part = part.substr(1, part.size() - 2);
+    out += "/" + part;
+  }
+  return out;
+}
+
+}  // namespace
+
+void validate_against_schema(const Json& document, const std::string& schema_name, const fs::path& file) {
+  const std::string_view text = embedded_schema(schema_name);
+  if (text.empty()) throw std::logic_error("schema not embedded: " + schema_name);
+  const Json schema_json = Json::parse(text);
+  valijson::Schema schema;
+  valijson::SchemaParser parser;
+  valijson::adapters::NlohmannJsonAdapter schema_adapter(schema_json);
+  parser.populateSchema(schema_adapter, schema);
+  valijson::Validator validator(valijson::Validator::kStrongTypes);
+  valijson::ValidationResults results;
+  valijson::adapters::NlohmannJsonAdapter doc_adapter(document);
+  if (validator.validate(schema, doc_adapter, &results)) return;
+  // Report the deepest error first: it is the most specific one.
+  valijson::ValidationResults::Error error, best;
+  std::size_t best_depth = 0;
+  bool have = false;
+  while (results.popError(error)) {
+    if (!have || error.context.size() > best_depth) {
+      best = error;
+      best_depth = error.context.size();
+      have = true;
+    }
+  }
+  std::string message = best.description;
+  // valijson's wording for a rejected extra key is terse; say what happened.
+  if (message.find("additional") != std::string::npos || message.find("Additional") != std::string::npos)
+    message = "unknown key (not allowed by the " + schema_name + " format): " + message;
+  throw SpecError(file, context_to_pointer(best.context), "expected " + message);
+}
+
+std::string dotted_to_pointer(const std::string& dotted_key) {
+  std::string out = "/";
+  for (char c : dotted_key) out += (c == '.') ? '/' : c;
+  return out;
+}
+
+void set_dotted(Json& object, const std::string& dotted_key, const Json& value) {
+  Json* node = &object;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = dotted_key.find('.', start);
+    const std::string part = dotted_key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (dot == std::string::npos) {
+      (*node)[part] = value;
+      return;
+    }
+    Json& next = (*node)[part];
+    if (!next.is_object()) next = Json::object();
+    node = &next;
+    start = dot + 1;
+  }
+}
+
+Experiment load_experiment(const fs::path& file) {
+  Experiment e;
+  e.file = file;
+  e.raw = parse_json_file(file);
+  validate_against_schema(e.raw, "experiment.schema.json", file);
+  e.file_sha256 = sha256_hex(read_file(file));
+  e.name = e.raw["name"].get<std::string>();
+  if (e.name != file.stem().string())
+    throw SpecError(file, "/name", fmt::format("expected the file's base name \"{}\", got \"{}\"", file.stem().string(), e.name));
+  e.title = e.raw["title"].get<std::string>();
+  e.reproduces = e.raw["reproduces"].get<std::string>();
+  e.description = e.raw.value("description", "");
+  e.solver = e.raw["solver"].get<std::string>();
+  e.seed = e.raw.value("seed", std::uint64_t{0});
+  if (e.raw.contains("golden")) e.golden = e.raw["golden"];
+  const Json& outputs = e.raw["outputs"];
+  e.metrics = outputs.value("metrics", std::vector<std::string>{});
+  e.series = outputs.value("series", std::vector<std::string>{});
+  e.images = outputs.value("images", std::vector<std::string>{});
+  for (const auto& [metric, tol] : member_or_empty(e.golden, "metrics").items()) {
+    if (std::find(e.metrics.begin(), e.metrics.end(), metric) == e.metrics.end())
+      throw SpecError(file, "/golden/metrics/" + metric, "expected a metric listed in /outputs/metrics");
+  }
+  for (const auto& [image, check] : member_or_empty(e.golden, "images").items()) {
+    if (std::find(e.images.begin(), e.images.end(), image) == e.images.end())
+      throw SpecError(file, "/golden/images/" + image, "expected an image listed in /outputs/images");
+  }
+  return e;
+}
+
+namespace {
+
+std::string value_label(const Json& v) {
+  std::string s = v.is_string() ? v.get<std::string>() : v.dump();
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+')) c = '-';
+  return s;
+}
+
+// Maps an error pointer inside the resolved params to the spec location the value came from.
+struct OriginMap {
+  std::map<std::string, std::string> by_params_pointer;  // params pointer -> spec pointer
+  std::string resolve(const std::string& params_pointer) const {
+    std::string best_key, best_origin = "/params";
+    for (const auto& [key, origin] : by_params_pointer) {
+      const bool prefix = params_pointer.compare(0, key.size(), key) == 0 &&
+                          (params_pointer.size() == key.size() || params_pointer[key.size()] == '/');
+      if (prefix && key.size() >= best_key.size()) {
+        best_key = key;
+        best_origin = origin;
+      }
+    }
+    if (best_key.empty()) return "/params" + params_pointer;
+    return best_origin + params_pointer.substr(best_key.size());
+  }
+};
+
+}  // namespace
+
+std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, const SolverRegistry& registry) {
+  if (scale != "quick" && scale != "full") throw SpecError(e.file, "/scales", "unknown scale \"" + scale + "\" (quick or full)");
+  const SolverInfo* solver = registry.find(e.solver);
+  if (!solver) {
+    std::string known;
+    for (const auto* s : registry.all()) known += (known.empty() ? "" : ", ") + s->name;
+    throw SpecError(e.file, "/solver", "expected a registered solver (" + known + "), got \"" + e.solver + "\"");
+  }
+
+  // Base parameters with the scale's overrides.
+  Json base = e.raw["params"];
+  OriginMap origins;
+  const Json scale_spec = member_or_empty(member_or_empty(e.raw, "scales"), scale);
+  for (const auto& [key, value] : member_or_empty(scale_spec, "params").items()) {
+    set_dotted(base, key, value);
+    origins.by_params_pointer[dotted_to_pointer(key)] = "/scales/" + scale + "/params/" + key;
+  }
+
+  // Sweep lists, with the scale's replacements; keys in sorted order (nlohmann's object order).
+  struct Axis {
+    std::string key;
+    Json values;
+    std::string origin;
+  };
+  std::map<std::string, Axis> axes;
+  for (const auto& [key, values] : member_or_empty(e.raw, "sweep").items())
+    axes[key] = Axis{key, values, "/sweep/" + key};
+  for (const auto& [key, values] : member_or_empty(scale_spec, "sweep").items())
+    axes[key] = Axis{key, values, "/scales/" + scale + "/sweep/" + key};
+
+  std::vector<const Axis*> order;
+  std::size_t total = 1;
+  for (const auto& [key, axis] : axes) {
+    order.push_back(&axis);
+    total *= axis.values.size();
+  }
+
+  std::vector<Case> cases;
+  cases.reserve(total);
+  std::vector<std::size_t> index(order.size(), 0);
+  for (std::size_t n = 0; n < total; ++n) {
+    Case c;
+    c.params = base;
+    OriginMap case_origins = origins;
+    std::string label;
+    for (std::size_t a = 0; a < order.size(); ++a) {
+      const Axis& axis = *order[a];
+      const Json& value = axis.values[index[a]];
+      set_dotted(c.params, axis.key, value);
+      c.sweep_values[axis.key] = value;
+      case_origins.by_params_pointer[dotted_to_pointer(axis.key)] = axis.origin + "/" + std::to_string(index[a]);
+      label += (label.empty() ? "" : "_") + axis.key + "=" + value_label(value);
+    }
+    c.label = label.empty() ? "default" : label;
+
+    // Validate by reading with the solver's own parameter reader.
+    try {
+      ParamReader reader(c.params, "", e.file.parent_path());
+      solver->validate(reader);
+      c.dependencies = reader.dependencies();
+    } catch (const ParamError& err) {
+      throw SpecError(e.file, case_origins.resolve(err.pointer()), err.message() + " (case " + c.label + ")");
+    }
+    for (const auto& dep : c.dependencies) c.dependency_sha256.push_back(sha256_hex(read_file(dep)));
+
+    // Case id: hash of the canonical typed configuration and the solver version.
+    Json canonical = {{"solver", e.solver},        {"solver_version", solver->version},
+                      {"params", c.params},        {"seed", e.seed},
+                      {"inputs", c.dependency_sha256}};
+    c.id = sha256_hex(canonical.dump()).substr(0, 16);
+    cases.push_back(std::move(c));
+
+    // Next index tuple (last axis fastest).
+    for (std::size_t a = order.size(); a-- > 0;) {
+      if (++index[a] < order[a]->values.size()) break;
+      index[a] = 0;
+    }
+  }
+  return cases;
+}
+
+}  // namespace lumiflow::harness

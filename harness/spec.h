@@ -1,0 +1,72 @@
+// Declarative experiments: loading, schema validation, sweep expansion and case ids.
+//
+// A spec file (experiments/<family>/<name>.json, format in experiments/schema/) names a
+// solver and its parameters, a sweep whose product gives the cases, and per-scale
+// overrides. Loading checks the envelope against the JSON Schema; expanding resolves each
+// case's parameters (params <- scale overrides <- sweep values) and reads them with the
+// solver's own reader, so every bad value is reported, with the file and the JSON path it
+// came from, before anything runs.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/param_reader.h"
+#include "harness/solver.h"
+
+namespace lumiflow::harness {
+
+// A bad spec: "<file>: <json pointer>: <what was expected>".
+class SpecError : public std::runtime_error {
+ public:
+  SpecError(const std::filesystem::path& file, const std::string& pointer, const std::string& message);
+  const std::string& pointer() const { return pointer_; }
+
+ private:
+  std::string pointer_;
+};
+
+struct Experiment {
+  std::filesystem::path file;
+  std::string file_sha256;
+  Json raw;
+  std::string name, title, reproduces, description, solver;
+  std::uint64_t seed = 0;
+  Json golden = Json::object();
+  std::vector<std::string> metrics, series, images;  // declared outputs
+  std::string family() const { return file.parent_path().filename().string(); }
+};
+
+struct Case {
+  std::string label;  // "default", or the sweep values: "q=0.1_variant=seed"
+  Json sweep_values = Json::object();
+  Json params = Json::object();  // resolved parameters
+  std::vector<std::filesystem::path> dependencies;
+  std::vector<std::string> dependency_sha256;
+  std::string id;  // 16 hex digits
+};
+
+// Throws SpecError. Checks the JSON syntax, the schema, and that "name" matches the file.
+Experiment load_experiment(const std::filesystem::path& file);
+
+// The cases at a scale ("quick" or "full"), each validated by the solver's reader.
+// Throws SpecError naming the spec path a bad value came from.
+std::vector<Case> expand_cases(const Experiment& experiment, const std::string& scale,
+                               const SolverRegistry& registry);
+
+// Validates a JSON document against one of the embedded schemas ("experiment.schema.json",
+// "golden.schema.json"); throws SpecError with the first violations.
+void validate_against_schema(const Json& document, const std::string& schema_name,
+                             const std::filesystem::path& file);
+
+// Parses a JSON file; throws SpecError with the line and column of a syntax error.
+Json parse_json_file(const std::filesystem::path& file);
+
+// Sets a dotted key ("roulette.q") inside an object, creating intermediate objects.
+void set_dotted(Json& object, const std::string& dotted_key, const Json& value);
+std::string dotted_to_pointer(const std::string& dotted_key);
+
+}  // namespace lumiflow::harness

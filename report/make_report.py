@@ -1,0 +1,245 @@
+#!/usr/bin/python3
+"""Builds report/out/index.html from the run store.
+
+For every shipped experiment (experiments/<family>/<name>.json) it collects the complete
+cases of results/<name>/, calls build(ctx) of report/figures/<name>.py, and writes every
+figure and table with a caption naming the seed figure it reproduces, the experiment file
+and the one command that regenerates it. Nothing is pasted: every figure is drawn here
+from the results.
+
+Usage: /usr/bin/python3 report/make_report.py [--results results] [--out report/out]
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import html
+import importlib.util
+import json
+import sys
+import time
+import traceback
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def read_pfm(path: Path) -> np.ndarray:
+    """A PFM image as an array of shape (height, width, channels), row 0 at the top."""
+    with open(path, "rb") as f:
+        magic = f.readline().strip()
+        width, height = map(int, f.readline().split())
+        scale = float(f.readline())
+        channels = 3 if magic == b"PF" else 1
+        data = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4")
+    return np.flipud(data.reshape(height, width, channels)).copy()
+
+
+class Case:
+    """One complete case of the run store."""
+
+    def __init__(self, directory: Path):
+        self.dir = directory
+        self.manifest = json.loads((directory / "manifest.json").read_text())
+        self.metrics = json.loads((directory / "metrics.json").read_text())
+        timings = directory / "timings.json"
+        self.timings = json.loads(timings.read_text()) if timings.exists() else {}
+        self.label = self.manifest["case"]
+        self.sweep = self.manifest.get("sweep", {})
+        self.params = self.manifest.get("params", {})
+
+    def csv(self, name: str) -> pd.DataFrame:
+        return pd.read_csv(self.dir / f"{name}.csv")
+
+    def png(self, name: str) -> Path:
+        return self.dir / f"{name}.png"
+
+    def pfm(self, name: str) -> np.ndarray:
+        return read_pfm(self.dir / f"{name}.pfm")
+
+
+class Context:
+    """What a figure module's build(ctx) works with; collects the report entries."""
+
+    def __init__(self, spec_path: Path, spec: dict, cases: list[Case], out_dir: Path):
+        self.spec_path = spec_path
+        self.spec = spec
+        self.name = spec["name"]
+        self.cases = sorted(cases, key=lambda c: c.label)
+        self.out_dir = out_dir
+        self.entries: list[dict] = []
+        self._count = 0
+
+    def metrics_table(self) -> pd.DataFrame:
+        rows = []
+        for c in self.cases:
+            row = {"case": c.label}
+            row.update({k: v for k, v in c.sweep.items()})
+            row.update(c.metrics)
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+    def timings_table(self) -> pd.DataFrame:
+        rows = []
+        for c in self.cases:
+            row = {"case": c.label}
+            row.update(c.sweep)
+            row.update(c.timings)
+            row["wall_seconds"] = c.manifest.get("wall_seconds")
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+    def new_figure(self, ncols: int = 1, nrows: int = 1, size: tuple[float, float] | None = None):
+        size = size or (4.8 * ncols, 3.6 * nrows)
+        return plt.subplots(nrows, ncols, figsize=size)
+
+    def _next(self, ext: str) -> Path:
+        self._count += 1
+        return self.out_dir / "figures" / f"{self.name}_{self._count}.{ext}"
+
+    def figure(self, fig, caption: str) -> None:
+        path = self._next("png")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.tight_layout()
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        self.entries.append({"kind": "figure", "path": path, "caption": caption})
+
+    def image(self, source: Path, caption: str) -> None:
+        path = self._next("png")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(Path(source).read_bytes())
+        self.entries.append({"kind": "figure", "path": path, "caption": caption})
+
+    def table(self, df: pd.DataFrame, caption: str, float_format: str = "{:.6g}") -> None:
+        table_html = df.to_html(index=False, float_format=lambda v: float_format.format(v), border=0, classes="data")
+        self.entries.append({"kind": "table", "html": table_html, "caption": caption})
+
+
+def shipped_specs(experiments: Path) -> list[Path]:
+    return sorted(p for p in experiments.glob("*/*.json") if p.parent.name not in ("schema", "scenes"))
+
+
+def complete_cases(results: Path, name: str) -> list[Case]:
+    cases = []
+    exp_dir = results / name
+    if not exp_dir.is_dir():
+        return cases
+    for d in sorted(exp_dir.iterdir()):
+        if d.name.startswith(".") or not (d / "DONE").exists():
+            continue
+        cases.append(Case(d))
+    return cases
+
+
+def load_module(path: Path):
+    spec = importlib.util.spec_from_file_location(f"lumiflow_figures_{path.stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def stamp_of(results: Path, specs: list[Path]) -> str:
+    """A hash of every input of the report: DONE markers, specs and figure modules."""
+    h = hashlib.sha256()
+    for p in sorted(results.glob("*/*/DONE")):
+        h.update(str(p.relative_to(results)).encode())
+        h.update(p.read_bytes())
+    for p in specs + sorted((ROOT / "report").glob("**/*.py")):
+        h.update(str(p).encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()
+
+
+STYLE = """
+body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
+h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 0.2em; margin-top: 2em; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption, .caption { font-size: 0.92em; color: #444; margin-top: 0.4em; }
+code { background: #f3f3f3; padding: 0 0.25em; }
+table.data { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0; }
+table.data th, table.data td { border: 1px solid #ccc; padding: 2px 6px; text-align: right; }
+.missing { color: #a00; } .meta { color: #666; font-size: 0.85em; }
+"""
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--results", type=Path, default=ROOT / "results")
+    parser.add_argument("--out", type=Path, default=ROOT / "report" / "out")
+    parser.add_argument("--experiments", type=Path, default=ROOT / "experiments")
+    parser.add_argument("--force", action="store_true", help="rebuild even when no input changed")
+    args = parser.parse_args()
+
+    specs = shipped_specs(args.experiments)
+    stamp_file = args.out / ".inputs-sha256"
+    stamp = stamp_of(args.results, specs)
+    if not args.force and stamp_file.exists() and stamp_file.read_text() == stamp and (args.out / "index.html").exists():
+        print(f"report: nothing changed, {args.out / 'index.html'} is up to date")
+        return 0
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    for old in (args.out / "figures").glob("*.png"):
+        old.unlink()
+    sections, problems = [], []
+    for spec_path in specs:
+        spec = json.loads(spec_path.read_text())
+        name = spec["name"]
+        rel_spec = spec_path.relative_to(ROOT) if spec_path.is_relative_to(ROOT) else spec_path
+        command = f"build/bin/lumiflow run {rel_spec} --scale quick &amp;&amp; /usr/bin/python3 report/make_report.py"
+        cases = complete_cases(args.results, name)
+        module_path = ROOT / "report" / "figures" / f"{name}.py"
+        ctx = Context(spec_path, spec, cases, args.out)
+        body = []
+        if not cases:
+            body.append(f'<p class="missing">No complete case in {html.escape(str(args.results / name))}: run <code>{command}</code>.</p>')
+            problems.append(f"{name}: no results")
+        elif not module_path.exists():
+            body.append(f'<p class="missing">No figure module report/figures/{name}.py.</p>')
+            problems.append(f"{name}: no figure module")
+        else:
+            try:
+                load_module(module_path).build(ctx)
+            except Exception:  # a broken figure must not hide the others; it is reported
+                body.append(f'<pre class="missing">{html.escape(traceback.format_exc())}</pre>')
+                problems.append(f"{name}: figure module failed")
+        scale = {c.manifest.get("scale") for c in cases}
+        provenance = {c.manifest["build"]["git_commit"][:12] + ("+dirty" if c.manifest["build"]["git_dirty"] else "") for c in cases}
+        for entry in ctx.entries:
+            caption = (f"{html.escape(entry['caption'])} <br><span class=\"meta\">Reproduces: {html.escape(spec['reproduces'])}. "
+                       f"Experiment: <code>{rel_spec}</code>. Regenerate: <code>{command}</code></span>")
+            if entry["kind"] == "figure":
+                rel = entry["path"].relative_to(args.out)
+                body.append(f'<figure><img src="{rel}" alt="{html.escape(entry["caption"])}"><figcaption>{caption}</figcaption></figure>')
+            else:
+                body.append(f'<div class="table">{entry["html"]}<p class="caption">{caption}</p></div>')
+        sections.append(
+            f'<section id="{name}"><h2>{html.escape(spec["title"])}</h2>'
+            f'<p class="meta">{html.escape(spec["reproduces"])} · {len(cases)} case(s) · scale {", ".join(sorted(s for s in scale if s)) or "-"}'
+            f' · built from commit {", ".join(sorted(provenance)) or "-"}</p>'
+            f'<p>{html.escape(spec.get("description", ""))}</p>{"".join(body)}</section>')
+
+    toc = "".join(f'<li><a href="#{json.loads(p.read_text())["name"]}">{html.escape(json.loads(p.read_text())["title"])}</a></li>' for p in specs)
+    page = (f"<!doctype html><html><head><meta charset=\"utf-8\"><title>lumiflow report</title><style>{STYLE}</style></head><body>"
+            f"<h1>lumiflow report</h1><p class=\"meta\">Generated {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} from "
+            f"{html.escape(str(args.results))}. Every figure is drawn from the run store by report/figures/&lt;experiment&gt;.py.</p>"
+            f"<ul>{toc}</ul>{''.join(sections)}</body></html>")
+    tmp = args.out / ".index.html.tmp"
+    tmp.write_text(page)
+    tmp.replace(args.out / "index.html")
+    stamp_file.write_text(stamp)
+    print(f"report: wrote {args.out / 'index.html'} ({len(specs)} experiment(s))")
+    for p in problems:
+        print(f"report: warning: {p}", file=sys.stderr)
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

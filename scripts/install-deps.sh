@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian packages lumiflow needs, if any is missing (quiet when all are there).
+set -euo pipefail
+packages=(
+  cmake ninja-build g++ git
+  googletest libgtest-dev libbenchmark-dev libbenchmark-tools
+  nlohmann-json3-dev libvalijson-dev libeigen3-dev libstb-dev libcli11-dev libfmt-dev
+  python3 python3-pandas python3-matplotlib python3-scipy
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+((${#missing[@]} == 0)) && exit 0
+echo "Installing missing Debian packages: ${missing[*]}" >&2
+sudo=()
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "error: not root and no sudo; install as root: apt-get install ${missing[*]}" >&2; exit 1; }
+  sudo=(sudo)
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo[@]}" apt-get update -qq
+"${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

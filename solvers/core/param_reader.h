@@ -1,0 +1,172 @@
+// Strict, path-aware reading of JSON parameters into plain structs.
+//
+// A solver's parameters are a struct with documented defaults; `read(ParamReader&)` fills
+// it. Every key is optional unless read with `require`, every value is type-checked, and
+// `finish()` rejects keys that were never read (a typo must not be ignored). Errors carry
+// the JSON pointer of the offending value relative to the reader's root, so the harness
+// can name the spec file and the exact place (`/params/spp`, `/sweep/spp/0`).
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace lumiflow {
+
+using Json = nlohmann::json;
+
+// A parameter error: where (a JSON pointer relative to the reader root) and what was expected.
+class ParamError : public std::runtime_error {
+ public:
+  ParamError(std::string pointer, std::string what)
+      : std::runtime_error(pointer + ": " + what), pointer_(std::move(pointer)), message_(what) {}
+  const std::string& pointer() const { return pointer_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string pointer_;
+  std::string message_;
+};
+
+// The member `key` of an object, or an empty object when absent (a reference that stays
+// valid, unlike json::value(), whose temporaries dangle in range-for loops).
+inline const Json& member_or_empty(const Json& object, const std::string& key) {
+  static const Json empty = Json::object();
+  auto it = object.find(key);
+  return it == object.end() ? empty : *it;
+}
+
+// "<value>" as it appears in the JSON, shortened for error messages.
+std::string describe_json(const Json& value);
+
+class ParamReader {
+ public:
+  // `base_dir` resolves relative file paths (the directory of the spec file).
+  // The reader keeps a reference: `object` must outlive it (temporaries are refused).
+  explicit ParamReader(const Json& object, std::string pointer = "", std::filesystem::path base_dir = {});
+  explicit ParamReader(Json&&, std::string = "", std::filesystem::path = {}) = delete;
+
+  bool has(const std::string& key) const {
+    known_.insert(key);
+    return object_->contains(key);
+  }
+  const std::string& pointer() const { return pointer_; }
+  std::string pointer_of(const std::string& key) const { return pointer_ + "/" + escape(key); }
+  const std::filesystem::path& base_dir() const { return base_dir_; }
+
+  // Optional value: `out` keeps its default when the key is absent.
+  template <class T>
+  ParamReader& get(const std::string& key, T& out) {
+    if (const Json* v = find(key)) out = convert<T>(*v, pointer_of(key));
+    return *this;
+  }
+  template <class T>
+  ParamReader& require(const std::string& key, T& out) {
+    if (!has(key)) throw ParamError(pointer_of(key), "required key is missing");
+    return get(key, out);
+  }
+  // Value checks after reading, so the message names the key: r.check("dt", dt > 0, "a positive number").
+  void check(const std::string& key, bool ok, const std::string& expected) const;
+
+  // An enum given as a string: names = {{"seed", Variant::Seed}, ...}.
+  template <class E>
+  ParamReader& get_enum(const std::string& key, E& out, const std::vector<std::pair<std::string, E>>& names) {
+    const Json* v = find(key);
+    if (!v) return *this;
+    std::string choices;
+    for (const auto& [name, value] : names) {
+      choices += (choices.empty() ? "" : ", ") + ("\"" + name + "\"");
+      if (v->is_string() && v->get<std::string>() == name) {
+        out = value;
+        return *this;
+      }
+    }
+    throw ParamError(pointer_of(key), "expected one of " + choices + ", got " + describe_json(*v));
+  }
+
+  // A nested object, read with its own reader (its unknown keys are checked by its finish()).
+  ParamReader child(const std::string& key) const;
+  // A list of objects.
+  std::vector<ParamReader> children(const std::string& key) const;
+  // A file path, resolved against base_dir; must exist. Recorded as a dependency so that
+  // the case id changes when the file's content changes.
+  ParamReader& get_path(const std::string& key, std::filesystem::path& out);
+  ParamReader& require_path(const std::string& key, std::filesystem::path& out) {
+    if (!has(key)) throw ParamError(pointer_of(key), "required key is missing");
+    return get_path(key, out);
+  }
+
+  // Throws for any key of this object that was not read.
+  void finish() const;
+
+  // The files referenced through get_path, by this reader and its children.
+  const std::vector<std::filesystem::path>& dependencies() const { return *dependencies_; }
+
+ private:
+  const Json* find(const std::string& key);
+  static std::string escape(const std::string& key);
+
+  template <class T>
+  static T convert(const Json& v, const std::string& ptr);
+
+  const Json* object_;
+  std::string pointer_;
+  std::filesystem::path base_dir_;
+  std::shared_ptr<std::vector<std::filesystem::path>> dependencies_;
+  mutable std::set<std::string> read_;   // keys present and read
+  mutable std::set<std::string> known_;  // keys asked for, present or not
+};
+
+namespace detail {
+template <class T> struct IsVector : std::false_type {};
+template <class T> struct IsVector<std::vector<T>> : std::true_type {};
+template <class T> struct IsVec : std::false_type {};
+template <int N, class T> struct IsVec<Vec<N, T>> : std::true_type {};
+}  // namespace detail
+
+template <class T>
+T ParamReader::convert(const Json& v, const std::string& ptr) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!v.is_boolean()) throw ParamError(ptr, "expected true or false, got " + describe_json(v));
+    return v.get<bool>();
+  } else if constexpr (std::is_integral_v<T>) {
+    if (!v.is_number_integer()) throw ParamError(ptr, "expected an integer, got " + describe_json(v));
+    return v.get<T>();
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!v.is_number()) throw ParamError(ptr, "expected a number, got " + describe_json(v));
+    const T x = v.get<T>();
+    if (!std::isfinite(x)) throw ParamError(ptr, "expected a finite number, got " + describe_json(v));
+    return x;
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (!v.is_string()) throw ParamError(ptr, "expected a string, got " + describe_json(v));
+    return v.get<std::string>();
+  } else if constexpr (detail::IsVec<T>::value) {
+    constexpr int n = static_cast<int>(std::tuple_size_v<decltype(T::v)>);
+    if (!v.is_array() || static_cast<int>(v.size()) != n)
+      throw ParamError(ptr, "expected an array of " + std::to_string(n) + " numbers, got " + describe_json(v));
+    T out;
+    for (int i = 0; i < n; ++i)
+      out[i] = convert<std::remove_cvref_t<decltype(out[0])>>(v[static_cast<std::size_t>(i)],
+                                                              ptr + "/" + std::to_string(i));
+    return out;
+  } else if constexpr (detail::IsVector<T>::value) {
+    if (!v.is_array()) throw ParamError(ptr, "expected an array, got " + describe_json(v));
+    T out;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      out.push_back(convert<typename T::value_type>(v[i], ptr + "/" + std::to_string(i)));
+    return out;
+  } else {
+    static_assert(sizeof(T) == 0, "unsupported parameter type");
+  }
+}
+
+}  // namespace lumiflow

@@ -1,0 +1,110 @@
+// End-to-end checks of the `lumiflow` command line: exit codes and messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/atomic_file.h"
+#include "core/param_reader.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using lumiflow::Json;
+
+struct Result {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+Result lumiflow_cli(const std::string& args) {
+  const std::string cmd = std::string(LUMIFLOW_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const fs::path kFresnel = fs::path(LUMIFLOW_SOURCE_DIR) / "experiments" / "render" / "fresnel.json";
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("lumiflow_cli_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Cli, VersionNamesTheCommit) {
+  const Result r = lumiflow_cli("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("lumiflow 0."), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("commit"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BadSpecExitsWithTwoAndNamesFileAndPath) {
+  const fs::path d = scratch("bad");
+  Json spec = Json::parse(lumiflow::read_file(kFresnel));
+  spec["sweep"] = {{"samples", {91, "many"}}};
+  std::ofstream(d / "fresnel.json") << spec.dump();
+  const Result r = lumiflow_cli("run " + (d / "fresnel.json").string() + " --out " + (d / "results").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find((d / "fresnel.json").string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/sweep/samples/1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected an integer"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "results")) << "nothing may run when a spec is bad";
+}
+
+TEST(Cli, RunThenSkipThenValidateAndPlan) {
+  const fs::path d = scratch("run");
+  const std::string out = " --out " + (d / "results").string() + " --quiet";
+  Result r = lumiflow_cli("run " + kFresnel.string() + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("1 computed"), std::string::npos) << r.output;
+  r = lumiflow_cli("run " + kFresnel.string() + out);
+  EXPECT_NE(r.output.find("skipped"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0 computed, 1 skipped"), std::string::npos) << r.output;
+  r = lumiflow_cli("validate " + kFresnel.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  r = lumiflow_cli("plan " + kFresnel.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("--case default"), std::string::npos) << r.output;
+}
+
+TEST(Cli, GoldenUpdateRewritesOnlyFailingOrMissing) {
+  const fs::path d = scratch("golden");
+  const std::string opts = " --golden-dir " + (d / "golden").string() + " --out " + (d / "results").string() + " --quiet";
+  Result r = lumiflow_cli("golden check " + kFresnel.string() + opts);
+  EXPECT_EQ(r.status, 1) << r.output;  // a missing golden is a failure
+  EXPECT_NE(r.output.find("golden missing"), std::string::npos) << r.output;
+  r = lumiflow_cli("golden update " + kFresnel.string() + opts);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("new golden"), std::string::npos) << r.output;
+  r = lumiflow_cli("golden check " + kFresnel.string() + opts);
+  EXPECT_EQ(r.status, 0) << r.output;
+  r = lumiflow_cli("golden update " + kFresnel.string() + opts);
+  EXPECT_NE(r.output.find("0 golden record(s) rewritten"), std::string::npos) << r.output;
+  // Perturb the approved value: check fails, update rewrites it and says what changed.
+  const fs::path g = d / "golden" / "fresnel" / "default.json";
+  Json golden = Json::parse(lumiflow::read_file(g));
+  golden["metrics"]["R_normal"]["value"] = 0.05;
+  std::ofstream(g) << golden.dump();
+  r = lumiflow_cli("golden check " + kFresnel.string() + opts);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("FAIL metric R_normal"), std::string::npos) << r.output;
+  r = lumiflow_cli("golden update " + kFresnel.string() + opts);
+  EXPECT_NE(r.output.find("R_normal: 0.050000000000000003 -> 0.040000000000000008"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ListShowsTheShippedFresnelExperiment) {
+  const Result r = lumiflow_cli("list --experiments " + (fs::path(LUMIFLOW_SOURCE_DIR) / "experiments").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("fresnel.json"), std::string::npos) << r.output;
+}
+
+}  // namespace

@@ -1,0 +1,108 @@
+// Small solvers used only by the harness tests.
+//   test_mc:   Monte Carlo estimate of ∫0^1 x^k dx = 1/(k+1) with per-sample streams,
+//              reduced in parallel; writes a metric, a series and a mean/variance image.
+//   test_gate: blocks while `gate_file` exists (after creating `started_file`), so a test
+//              can kill the process in the middle of a case.
+#pragma once
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/parallel.h"
+#include "core/rng.h"
+#include "harness/solver.h"
+
+namespace lumiflow::testing {
+
+struct McParams {
+  int samples = 1000;
+  int power = 2;
+  int image_size = 8;
+  void read(ParamReader& r) {
+    r.get("samples", samples).get("power", power).get("image_size", image_size);
+    r.check("samples", samples > 1, "at least 2 samples");
+    r.check("power", power >= 0, "a non-negative power");
+    r.finish();
+  }
+};
+
+inline void run_mc(const McParams& p, harness::CaseContext& ctx) {
+  auto f = [&](std::uint64_t pixel, std::int64_t i) {
+    Rng rng(ctx.seed, {pixel, static_cast<std::uint64_t>(i)});
+    return std::pow(rng.uniform(), p.power);
+  };
+  const double mean = deterministic_sum<double>(p.samples, [&](std::ptrdiff_t i) { return f(0, i); }) / p.samples;
+  ctx.out.metric("estimate", mean);
+  ctx.out.metric("exact", 1.0 / (p.power + 1));
+  Series s({"i", "x"});
+  for (int i = 0; i < 4; ++i) s.add_row({double(i), f(1, i)});
+  ctx.out.series("samples", std::move(s));
+  Image m(p.image_size, p.image_size, 1), v(p.image_size, p.image_size, 1);
+  parallel_for(p.image_size * p.image_size, [&](std::ptrdiff_t px) {
+    double s1 = 0, s2 = 0;
+    const int n = 64;
+    for (int i = 0; i < n; ++i) {
+      const double x = f(static_cast<std::uint64_t>(px) + 2, i);
+      s1 += x;
+      s2 += x * x;
+    }
+    const double mu = s1 / n;
+    m.values()[static_cast<std::size_t>(px)] = float(mu);
+    v.values()[static_cast<std::size_t>(px)] = float((s2 / n - mu * mu) / (n - 1));
+  });
+  ctx.out.image_with_variance("img", std::move(m), std::move(v));
+  ctx.out.timing("total", 0.0);
+}
+
+struct GateParams {
+  std::string gate_file, started_file;
+  void read(ParamReader& r) {
+    r.require("gate_file", gate_file).require("started_file", started_file);
+    r.finish();
+  }
+};
+
+inline void run_gate(const GateParams& p, harness::CaseContext& ctx) {
+  ctx.out.metric("before", 1.0);
+  write_file_atomic(p.started_file, "started");
+  while (std::filesystem::exists(p.gate_file)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ctx.out.metric("after", 2.0);
+}
+
+inline harness::SolverRegistry test_registry() {
+  harness::SolverRegistry r;
+  r.add(harness::make_solver<McParams>("test_mc", "test", 1, "Monte Carlo test solver", run_mc));
+  r.add(harness::make_solver<GateParams>("test_gate", "test", 1, "blocks on a file", run_gate));
+  return r;
+}
+
+// A fresh temporary directory per test.
+inline std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("lumiflow_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::filesystem::path write_spec(const std::filesystem::path& dir, const std::string& name, const Json& spec) {
+  const auto file = dir / (name + ".json");
+  std::ofstream(file) << spec.dump(2);
+  return file;
+}
+
+inline Json mc_spec(const std::string& name = "mc") {
+  return Json{{"name", name},
+              {"title", "test"},
+              {"reproduces", "new"},
+              {"solver", "test_mc"},
+              {"params", {{"samples", 5000}}},
+              {"sweep", {{"power", {1, 2}}}},
+              {"outputs", {{"metrics", {"estimate", "exact"}}, {"series", {"samples"}}, {"images", {"img"}}}}};
+}
+
+}  // namespace lumiflow::testing

@@ -1,0 +1,1 @@
+lumiflow_add_test_suite(lumiflow_render_fresnel_tests physics fresnel_test.cpp)
