@@ -198,11 +198,18 @@ CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& re
 
     // Swap the finished case into place; an older complete case is removed only afterwards.
     const fs::path old = experiment_dir / fmt::format(".old-{}-{}", c.id, ::getpid());
-    if (fs::exists(result.dir)) fs::rename(result.dir, old);
-    fs::rename(staging, result.dir);
-    fs::remove_all(old, ec);
+    if (fs::exists(result.dir)) fs::rename(result.dir, old, ec);
+    fs::rename(staging, result.dir, ec);
     result.status = CaseStatus::Computed;
     result.message = fmt::format("computed in {:.2f} s", result.wall_seconds);
+    if (ec) {
+      // Another run (e.g. a parallel ctest) finished the same case first: same id, same
+      // bits, so its complete case stands and this copy is dropped.
+      if (!case_is_complete(result.dir)) throw fs::filesystem_error("cannot move the case into place", staging, result.dir, ec);
+      fs::remove_all(staging, ec);
+      result.message += " (another run completed it first)";
+    }
+    fs::remove_all(old, ec);
   } catch (const BlowUpError& err) {
     progress.end_case();
     fs::remove_all(staging, ec);

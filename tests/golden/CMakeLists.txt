@@ -11,6 +11,7 @@ foreach(spec IN LISTS LUMIFLOW_SPECS)
   add_test(NAME golden.${family}.${name}
     COMMAND lumiflow golden check ${spec} --out ${CMAKE_BINARY_DIR}/golden-results --quiet
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_property(GLOBAL APPEND PROPERTY LUMIFLOW_GOLDEN_TESTS golden.${family}.${name})
   file(READ ${spec} spec_text)
   if(spec_text MATCHES "\"slow_test\"[ \t\r\n]*:[ \t\r\n]*true")
     set_tests_properties(golden.${family}.${name} PROPERTIES LABELS "golden;slow")

@@ -1,0 +1,10 @@
+# The report pipeline end to end: every shipped experiment's quick cases (reused from the
+# golden tests when complete) through report/make_report.py, which fails when a figure
+# module fails or an experiment has no results.
+add_test(NAME report.index_html
+  COMMAND ${CMAKE_COMMAND} -E env
+    bash -c "'$<TARGET_FILE:lumiflow>' run experiments --scale quick --out '${CMAKE_BINARY_DIR}/golden-results' --quiet && ${LUMIFLOW_PYTHON} report/make_report.py --force --results '${CMAKE_BINARY_DIR}/golden-results' --out '${CMAKE_BINARY_DIR}/report-test' && grep -q 'id=\"fresnel\"' '${CMAKE_BINARY_DIR}/report-test/index.html'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# After the golden tests (which compute the same cases), alone.
+get_property(golden_tests GLOBAL PROPERTY LUMIFLOW_GOLDEN_TESTS)
+set_tests_properties(report.index_html PROPERTIES LABELS "golden" RUN_SERIAL TRUE DEPENDS "${golden_tests}")
