@@ -24,3 +24,6 @@ foreach(family render euler sph)
 endforeach()
 add_subdirectory(golden)
 add_subdirectory(report)
+
+add_test(NAME scripts.bench_counters COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench_counters_test.py)
+set_tests_properties(scripts.bench_counters PROPERTIES LABELS "unit")
