@@ -45,17 +45,60 @@ Json parse_json_file(const fs::path& file) {
   }
 }
 
+
 namespace {
 
-// valijson's context ["<root>", "[sweep]", "[spp]", "[0]"] -> "/sweep/spp/0".
-std::string context_to_pointer(const std::vector<std::string>& context) {
-  std::string out;
-  for (std::size_t i = 1; i < context.size(); ++i) {
-    std::string part = context[i];
-    if (part.size() >= 2 && part.front() == '[' && part.back() == ']') part = part.substr(1, part.size() - 2);
-    out += "/" + part;
+// The schema node that describes the document location `parts` (following properties,
+// additionalProperties, items and local $refs), or nullptr when the schema says nothing.
+const Json* schema_node_at(const Json& root, const std::vector<std::string>& parts) {
+  auto resolve = [&](const Json* node) {
+    for (int guard = 0; node && node->is_object() && node->contains("$ref") && guard < 8; ++guard) {
+      const std::string ref = (*node)["$ref"].get<std::string>();
+      if (ref.rfind("#/", 0) != 0) return node;
+      node = &root.at(Json::json_pointer(ref.substr(1)));
+    }
+    return node;
+  };
+  const Json* node = resolve(&root);
+  for (const auto& part : parts) {
+    if (!node || !node->is_object()) return nullptr;
+    if (node->contains("properties") && (*node)["properties"].contains(part)) node = &(*node)["properties"][part];
+    else if (node->contains("additionalProperties") && (*node)["additionalProperties"].is_object())
+      node = &(*node)["additionalProperties"];
+    else if (node->contains("items") && (*node)["items"].is_object()) node = &(*node)["items"];
+    else return nullptr;
+    node = resolve(node);
   }
+  return node;
+}
+
+std::string expected_from_schema(const Json* node) {
+  if (!node) return "";
+  if (node->contains("enum")) {
+    std::string out = "one of ";
+    for (std::size_t i = 0; i < (*node)["enum"].size(); ++i) out += (i ? ", " : "") + (*node)["enum"][i].dump();
+    return out;
+  }
+  std::string out;
+  if (node->contains("type")) {
+    const Json& t = (*node)["type"];
+    const std::string type = t.is_string() ? t.get<std::string>() : t.dump();
+    out = (type == "object" || type == "array" || type == "integer") ? "an " + type : "a " + type;
+  }
+  if (node->contains("pattern")) out += " matching " + (*node)["pattern"].get<std::string>();
+  if (node->contains("minimum")) out += " >= " + (*node)["minimum"].dump();
+  if (node->contains("exclusiveMinimum")) out += " > " + (*node)["exclusiveMinimum"].dump();
+  if (node->contains("maximum")) out += " <= " + (*node)["maximum"].dump();
+  if (node->contains("minItems")) out += " with at least " + (*node)["minItems"].dump() + " item(s)";
+  if (node->contains("description")) out += " (" + (*node)["description"].get<std::string>() + ")";
   return out;
+}
+
+// The text between the last pair of single quotes of a valijson message (the key name).
+std::string quoted_name(const std::string& message) {
+  const auto b = message.rfind('\'');
+  const auto a = b == std::string::npos || b == 0 ? std::string::npos : message.rfind('\'', b - 1);
+  return a == std::string::npos ? "" : message.substr(a + 1, b - a - 1);
 }
 
 }  // namespace
@@ -72,22 +115,44 @@ void validate_against_schema(const Json& document, const std::string& schema_nam
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter doc_adapter(document);
   if (validator.validate(schema, doc_adapter, &results)) return;
-  // Report the deepest error first: it is the most specific one.
+  // Report the deepest error: it is the most specific one.
   valijson::ValidationResults::Error error, best;
-  std::size_t best_depth = 0;
   bool have = false;
   while (results.popError(error)) {
-    if (!have || error.context.size() > best_depth) {
+    if (!have || error.context.size() > best.context.size()) {
       best = error;
-      best_depth = error.context.size();
       have = true;
     }
   }
-  std::string message = best.description;
-  // valijson's wording for a rejected extra key is terse; say what happened.
-  if (message.find("additional") != std::string::npos || message.find("Additional") != std::string::npos)
-    message = "unknown key (not allowed by the " + schema_name + " format): " + message;
-  throw SpecError(file, context_to_pointer(best.context), "expected " + message);
+  std::vector<std::string> parts;
+  for (std::size_t i = 1; i < best.context.size(); ++i) {
+    std::string part = best.context[i];
+    if (part.size() >= 2 && part.front() == '[' && part.back() == ']') part = part.substr(1, part.size() - 2);
+    parts.push_back(part);
+  }
+  std::string pointer;
+  for (const auto& p : parts) pointer += "/" + p;
+  const Json* here = schema_node_at(schema_json, parts);
+  const std::string& what = best.description;
+
+  if (what.find("could not be validated using 'properties'") != std::string::npos) {
+    const std::string key = quoted_name(what);
+    std::string allowed;
+    if (here && here->contains("properties"))
+      for (const auto& [k, v] : (*here)["properties"].items()) allowed += (allowed.empty() ? "" : ", ") + k;
+    throw SpecError(file, pointer + "/" + key,
+                    "unknown key \"" + key + "\"" + (allowed.empty() ? "" : " (allowed here: " + allowed + ")"));
+  }
+  if (what.rfind("Missing required property", 0) == 0)
+    throw SpecError(file, pointer + "/" + quoted_name(what), "required key is missing");
+
+  std::string got;
+  try {
+    got = ", got " + describe_json(document.at(Json::json_pointer(pointer)));
+  } catch (const std::exception&) {
+  }
+  const std::string expected = expected_from_schema(here);
+  throw SpecError(file, pointer, (expected.empty() ? what : "expected " + expected) + got);
 }
 
 std::string dotted_to_pointer(const std::string& dotted_key) {

@@ -45,19 +45,25 @@ TEST(Spec, UnknownTopLevelKeyIsAnError) {
   s["sweeep"] = Json::object();
   const std::string m = error_for(s);
   EXPECT_NE(m.find("mc.json"), std::string::npos) << m;
-  EXPECT_NE(m.find("sweeep"), std::string::npos) << m;
+  EXPECT_NE(m.find("/sweeep: unknown key \"sweeep\""), std::string::npos) << m;
+  EXPECT_NE(m.find("allowed here:"), std::string::npos) << m;
+  EXPECT_NE(m.find("sweep"), std::string::npos) << m;
 }
 
 TEST(Spec, MissingRequiredKeyIsAnError) {
   Json s = mc_spec();
   s.erase("solver");
-  EXPECT_NE(error_for(s).find("solver"), std::string::npos) << error_for(s);
+  EXPECT_NE(error_for(s).find("/solver: required key is missing"), std::string::npos) << error_for(s);
 }
 
 TEST(Spec, WrongTypeNamesThePath) {
   Json s = mc_spec();
   s["outputs"]["metrics"] = "estimate";
-  EXPECT_NE(error_for(s).find("/outputs/metrics"), std::string::npos) << error_for(s);
+  EXPECT_NE(error_for(s).find("/outputs/metrics: expected an array, got \"estimate\""), std::string::npos) << error_for(s);
+  s = mc_spec();
+  s["golden"] = {{"images", {{"img", {{"mode", "fuzzy"}}}}}};
+  EXPECT_NE(error_for(s).find("/golden/images/img/mode: expected one of \"per_pixel\", \"statistical\""), std::string::npos)
+      << error_for(s);
 }
 
 TEST(Spec, NameMustMatchTheFile) {
