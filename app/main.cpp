@@ -214,8 +214,8 @@ int main(int argc, char** argv) {
       }
       for (const auto& f : shipped_specs(experiments_dir)) {
         const Experiment e = load_experiment(f);
-        std::cout << fmt::format("{:<44} {:<26} {}\n", fs::relative(f, experiments_dir.parent_path().empty() ? "." : experiments_dir.parent_path()).string(),
-                                 e.reproduces, e.title);
+        std::cout << fmt::format("{:<44} {}\n{:<44} reproduces: {}\n", f.lexically_normal().string(), e.title, "",
+                                 e.reproduces);
       }
       return 0;
     }

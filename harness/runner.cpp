@@ -2,13 +2,19 @@
 
 #include <fmt/format.h>
 
+#include <map>
+
 namespace lumiflow::harness {
 
 std::vector<LoadedExperiment> load_experiments(const std::vector<std::filesystem::path>& specs,
                                                const std::string& scale, const SolverRegistry& registry) {
   std::vector<LoadedExperiment> out;
+  std::map<std::string, std::filesystem::path> seen;  // results/<name>/ must be one experiment's
   for (const auto& spec : specs) {
     LoadedExperiment l{load_experiment(spec), {}};
+    if (auto [it, fresh] = seen.emplace(l.experiment.name, spec); !fresh && it->second != spec)
+      throw SpecError(spec, "/name", "expected a name unique among the experiments, but " + it->second.string() +
+                                         " is also \"" + l.experiment.name + "\"");
     l.cases = expand_cases(l.experiment, scale, registry);
     out.push_back(std::move(l));
   }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "harness/runner.h"
 #include "test_solvers.h"
 
 namespace lumiflow::harness {
@@ -109,6 +110,18 @@ TEST(Spec, GoldenMetricMustBeADeclaredOutput) {
   Json s = mc_spec();
   s["golden"] = {{"metrics", {{"estimat", {{"abs", 0.1}}}}}};
   EXPECT_NE(error_for(s).find("/golden/metrics/estimat"), std::string::npos) << error_for(s);
+}
+
+TEST(Spec, ExperimentNamesAreUnique) {
+  // Two families may not both ship an experiment "mc": they would share results/mc/.
+  const auto a = temp_dir("unique_a"), b = temp_dir("unique_b");
+  const auto reg = testing::test_registry();
+  try {
+    load_experiments({write_spec(a, "mc", mc_spec()), write_spec(b, "mc", mc_spec())}, "quick", reg);
+    FAIL() << "duplicate names accepted";
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("unique"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Sweep, ExpandsTheProductWithLabelsAndScaleOverrides) {
