@@ -1,5 +1,10 @@
 #include "euler/register.h"
 
+#include "euler/experiments/euler_solvers.h"
+
 namespace lumiflow::euler {
-void register_solvers(harness::SolverRegistry& /*registry*/) {}
+void register_solvers(harness::SolverRegistry& registry) {
+  registry.add(smoke_solver_info());
+  registry.add(poisson_scaling_solver_info());
+}
 }  // namespace lumiflow::euler

@@ -34,7 +34,9 @@ TEST(Fresnel, ReflectancePlusTransmittanceIsOneAndInRange) {
     EXPECT_DOUBLE_EQ(R + T, 1.0);
     // Reciprocity: the same interface crossed the other way at the refracted angle.
     const FresnelTerms f = fresnel_dielectric_terms(c, n1, n2);
-    if (!f.total_internal_reflection) EXPECT_NEAR(fresnel_dielectric(f.cos_t, n2, n1), R, 1e-9);
+    if (!f.total_internal_reflection) {
+      EXPECT_NEAR(fresnel_dielectric(f.cos_t, n2, n1), R, 1e-9);
+    }
   }
 }
 

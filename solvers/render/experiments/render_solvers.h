@@ -4,4 +4,8 @@
 
 namespace lumiflow::render {
 harness::SolverInfo fresnel_curve_solver();
+harness::SolverInfo render_image_solver();
+harness::SolverInfo dielectric_compare_solver();
+harness::SolverInfo roulette_study_solver();
+harness::SolverInfo integrator_compare_solver();
 }  // namespace lumiflow::render

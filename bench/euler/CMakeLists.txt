@@ -1,0 +1,1 @@
+lumiflow_add_benchmark(lumiflow-bench-euler euler_bench.cpp)

@@ -1,0 +1,93 @@
+// Grid smoke: step time (and time per phase) of the plume on the seed's scenes and larger
+// ones, and Poisson solve time to ‖r‖/‖b‖ ≤ 1e-6. Iteration counts are deterministic counters.
+//
+//   build/bin/lumiflow-bench-euler --benchmark_filter=Step      (steps, 1 and 2 threads)
+//   build/bin/lumiflow-bench-euler --benchmark_filter=Poisson   (solves)
+#include <benchmark/benchmark.h>
+
+#include "core/parallel.h"
+#include "core/rng.h"
+#include "euler/projection/poisson_solver.h"
+#include "euler/smoke/smoke_solver.h"
+
+namespace {
+using namespace lumiflow;
+using namespace lumiflow::euler;
+
+template <int Dim>
+void step_benchmark(benchmark::State& state, IVec<Dim> n) {
+  ThreadScope threads(static_cast<int>(state.range(0)));
+  SmokeParams p;  // mgpcg to 1e-6, seed parameters
+  SmokeSolver<Dim> s(seed_scene<Dim>(n), p);
+  for (int k = 0; k < 30; ++k) s.step();  // a developed plume
+  const auto before = s.phase_seconds();
+  double iterations = 0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    iterations += s.step().projection.poisson.iterations;
+    ++steps;
+  }
+  const auto after = s.phase_seconds();
+  for (int ph = 0; ph < kPhaseCount; ++ph)
+    state.counters[std::string(phase_name(ph)) + "_ms"] =
+        1e3 * (after[static_cast<std::size_t>(ph)] - before[static_cast<std::size_t>(ph)]) / static_cast<double>(steps);
+  state.counters["mgpcg_iterations"] = iterations / static_cast<double>(steps);
+  state.counters["cells"] = static_cast<double>(volume<Dim>(n));
+}
+
+void BM_Step2D(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(1));
+  step_benchmark<2>(state, IVec<2>{n, n});
+}
+BENCHMARK(BM_Step2D)->ArgsProduct({{1, 2}, {100, 128, 256}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
+
+void BM_Step3D(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(1));
+  if (n == 36) step_benchmark<3>(state, IVec<3>{12, 36, 36});  // the seed's 3D grid
+  else step_benchmark<3>(state, IVec<3>(n));
+}
+BENCHMARK(BM_Step3D)->ArgsProduct({{1, 2}, {36, 64}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
+
+template <int Dim>
+void poisson_benchmark(benchmark::State& state, const std::string& solver) {
+  ThreadScope threads(1);
+  const int n = static_cast<int>(state.range(0));
+  const Scene<Dim> scene = seed_scene<Dim>(IVec<Dim>(n));
+  SmokeSolver<Dim> sim(scene, SmokeParams{});  // only to build the solid mask
+  const PoissonLevel<Dim> A = build_fine_level<Dim>(sim.grid().n, sim.grid().solid);
+  std::vector<double> b = A.vector();
+  for (std::ptrdiff_t c = 0; c < A.size; ++c)
+    if (A.diag[c] > 0) {
+      Rng rng(1, {static_cast<std::uint64_t>(c)});
+      b[c] = rng.uniform(-1.0, 1.0);
+    }
+  A.remove_null_space(b);
+  PoissonParams pp;
+  pp.solver = solver;
+  pp.max_iterations = 20000;
+  auto s = make_poisson_solver<Dim>(pp);
+  s->setup(A);
+  std::vector<double> x = A.vector();
+  PoissonStats st;
+  for (auto _ : state) {
+    std::fill(x.begin(), x.end(), 0.0);
+    st = s->solve(A, b, x);
+  }
+  state.counters["iterations"] = st.iterations;
+  state.counters["relative_residual"] = st.relative_residual;
+}
+
+void BM_Poisson2D_mgpcg(benchmark::State& s) { poisson_benchmark<2>(s, "mgpcg"); }
+void BM_Poisson2D_mic_pcg(benchmark::State& s) { poisson_benchmark<2>(s, "mic_pcg"); }
+void BM_Poisson2D_cg(benchmark::State& s) { poisson_benchmark<2>(s, "cg"); }
+void BM_Poisson2D_sor(benchmark::State& s) { poisson_benchmark<2>(s, "sor"); }
+void BM_Poisson3D_mgpcg(benchmark::State& s) { poisson_benchmark<3>(s, "mgpcg"); }
+void BM_Poisson3D_mic_pcg(benchmark::State& s) { poisson_benchmark<3>(s, "mic_pcg"); }
+BENCHMARK(BM_Poisson2D_mgpcg)->Arg(64)->Arg(128)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Poisson2D_mic_pcg)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Poisson2D_cg)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Poisson2D_sor)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Poisson3D_mgpcg)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Poisson3D_mic_pcg)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+
+}  // namespace

@@ -1,0 +1,188 @@
+// Render benchmarks: rays per second by kind on NRenderer's Cornell scenes and on a
+// generated 100k-triangle sphere, BVH build time, Whitted/path frame times at 1 and 2
+// threads, and each "skip" on and off (BVH vs linear loop).
+// Counters: rays (deterministic, per iteration) and rays/s (rate).
+// Run: build/bin/lumiflow-bench-render [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "core/parallel.h"
+#include "render/geometry/mesh_gen.h"
+#include "render/integrators/render.h"
+#include "render/sampling/sampling.h"
+#include "render/scene/scene_io.h"
+
+namespace lumiflow::render {
+namespace {
+
+const std::filesystem::path kScenes = std::filesystem::path(LUMIFLOW_SOURCE_DIR) / "experiments/scenes/render";
+
+Scene sphere_mesh_scene(Accel accel) {
+  Scene s;
+  Material m;
+  m.diffuse = Vec3(0.7);
+  s.add_material(m);
+  for (const Triangle& t : uv_sphere({0, 0, 0}, 1.0, 224, 224)) s.add_triangle(t, 0);
+  s.camera.position = {0, 0, -3};
+  s.camera.look_at = {0, 0, 0};
+  s.point_lights.push_back({Vec3(1.0), {2, 3, -3}});
+  s.prepare(accel);
+  return s;
+}
+
+// Scenes by index: 0 ray_cast_cornel, 1 path_tracing_cornel, 2 whitted_cornell, 3 sphere 100k.
+const Scene& scene(int which, Accel accel = Accel::Auto) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Scene>> cache;  // benchmark fixtures only
+  auto& slot = cache[{which, int(accel)}];
+  if (!slot) {
+    if (which == 3) {
+      slot = std::make_unique<Scene>(sphere_mesh_scene(accel));
+    } else {
+      const char* names[] = {"ray_cast_cornel.json", "path_tracing_cornel.json", "whitted_cornell.json"};
+      slot = std::make_unique<Scene>(load_scene(kScenes / names[which]));
+      slot->prepare(accel);
+    }
+  }
+  return *slot;
+}
+const char* kSceneNames[] = {"ray_cast_cornel", "path_tracing_cornel", "whitted_cornell", "sphere100k"};
+
+// Primary rays: closest hit of every camera ray of a 500×500 image, one thread.
+void BM_PrimaryRays(benchmark::State& st) {
+  const Scene& s = scene(int(st.range(0)), Accel(st.range(1)));
+  const Camera cam(s.camera);
+  std::int64_t rays = 0, hits = 0;
+  for (auto _ : st) {
+    for (int y = 0; y < 500; ++y)
+      for (int x = 0; x < 500; ++x) {
+        SurfaceHit h;
+        hits += s.intersect(cam.shoot(x / 500.0, y / 500.0), 1e-3, kInfinity, h);
+        ++rays;
+      }
+  }
+  benchmark::DoNotOptimize(hits);
+  st.counters["rays"] = benchmark::Counter(250000);
+  st.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
+  st.SetLabel(std::string(kSceneNames[st.range(0)]) + (s.uses_bvh() ? " bvh" : " linear"));
+}
+
+// Hit points of the primary rays, for shadow and secondary rays.
+std::vector<SurfaceHit> primary_hits(const Scene& s) {
+  const Camera cam(s.camera);
+  std::vector<SurfaceHit> out;
+  for (int y = 0; y < 250; ++y)
+    for (int x = 0; x < 250; ++x) {
+      SurfaceHit h;
+      const Ray r = cam.shoot(x / 250.0, y / 250.0);
+      if (s.intersect(r, 1e-3, kInfinity, h)) {
+        if (dot(h.n, r.d) > 0) h.n = -h.n;
+        out.push_back(h);
+      }
+    }
+  return out;
+}
+
+// Shadow rays: any-hit queries from every primary hit to the point light (or the area light centre).
+void BM_ShadowRays(benchmark::State& st) {
+  const Scene& s = scene(int(st.range(0)), Accel(st.range(1)));
+  const auto hits = primary_hits(s);
+  const Vec3 light = !s.point_lights.empty() ? s.point_lights[0].position
+                                             : s.area_lights[0].shape.corner + 0.5 * (s.area_lights[0].shape.u + s.area_lights[0].shape.v);
+  std::int64_t rays = 0, blocked = 0;
+  for (auto _ : st) {
+    for (const SurfaceHit& h : hits) {
+      const Vec3 to = light - h.p;
+      const double d = length(to);
+      blocked += s.occluded({h.p, to / d}, 1e-3, d);
+      ++rays;
+    }
+  }
+  benchmark::DoNotOptimize(blocked);
+  st.counters["rays"] = benchmark::Counter(double(hits.size()));
+  st.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
+  st.SetLabel(kSceneNames[st.range(0)]);
+}
+
+// Secondary rays: closest hit along a cosine-distributed direction from every primary hit.
+void BM_SecondaryRays(benchmark::State& st) {
+  const Scene& s = scene(int(st.range(0)), Accel(st.range(1)));
+  const auto hits = primary_hits(s);
+  std::vector<Ray> rays;
+  Rng rng(1);
+  for (const SurfaceHit& h : hits) {
+    const Onb f(h.n);
+    rays.push_back({h.p, f.to_world(sample_cosine_hemisphere(rng.uniform(), rng.uniform()))});
+  }
+  std::int64_t n = 0, found = 0;
+  for (auto _ : st) {
+    for (const Ray& r : rays) {
+      SurfaceHit h;
+      found += s.intersect(r, 1e-3, kInfinity, h);
+      ++n;
+    }
+  }
+  benchmark::DoNotOptimize(found);
+  st.counters["rays"] = benchmark::Counter(double(rays.size()));
+  st.counters["rays/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsRate);
+  st.SetLabel(kSceneNames[st.range(0)]);
+}
+
+void BM_BvhBuild(benchmark::State& st) {
+  const auto tris = uv_sphere({0, 0, 0}, 1.0, 224, 224);
+  std::vector<Aabb> boxes;
+  for (const Triangle& t : tris) boxes.push_back(t.bounds());
+  for (auto _ : st) {
+    Bvh b;
+    b.build(boxes);
+    benchmark::DoNotOptimize(b.nodes().data());
+  }
+  st.counters["primitives"] = benchmark::Counter(double(boxes.size()));
+}
+
+// A whole frame: Whitted on whitted_cornell (depth 50) or path tracing, threads from range(1).
+void BM_Frame(benchmark::State& st) {
+  const int kind = int(st.range(0));  // 0 Whitted exact, 1 Whitted seed, 2 path default 4 spp, 3 ray cast
+  const int threads = int(st.range(1));
+  const Accel accel = Accel(st.range(2));
+  const Scene& s = scene(kind == 2 ? 1 : (kind == 3 ? 0 : 2), accel);
+  RenderSettings rs;
+  rs.width = rs.height = 500;
+  if (kind == 1) rs.whitted.variant = WhittedVariant::Seed;
+  if (kind == 2) { rs.integrator = IntegratorKind::Path; rs.filter = PixelFilter::Box; rs.spp = 4; }
+  if (kind == 3) rs.integrator = IntegratorKind::RayCast;
+  ThreadScope scope(threads);
+  RayCounts rays;
+  for (auto _ : st) {
+    const RenderOutput o = render(s, rs, 1);
+    rays = o.rays;
+    benchmark::DoNotOptimize(o.mean.data());
+  }
+  const char* names[] = {"whitted exact", "whitted seed", "path 4spp", "ray cast"};
+  st.SetLabel(std::string(names[kind]) + (s.uses_bvh() ? " bvh" : " linear"));
+  st.counters["rays"] = benchmark::Counter(double(rays.total()));
+  st.counters["primary"] = benchmark::Counter(double(rays.primary));
+  st.counters["shadow"] = benchmark::Counter(double(rays.shadow));
+  st.counters["secondary"] = benchmark::Counter(double(rays.secondary));
+  st.counters["rays/s"] = benchmark::Counter(double(rays.total()) * double(st.iterations()), benchmark::Counter::kIsRate);
+}
+
+constexpr int kAuto = int(Accel::Auto), kBvh = int(Accel::Bvh), kNone = int(Accel::None);
+
+// Single-threaded ray benchmarks report rays per CPU-second (robust on a shared machine);
+// the frame benchmarks use wall-clock time (they run 1 or 2 threads).
+BENCHMARK(BM_PrimaryRays)->Args({0, kNone})->Args({0, kBvh})->Args({1, kNone})->Args({1, kBvh})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShadowRays)->Args({0, kAuto})->Args({1, kAuto})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SecondaryRays)->Args({1, kAuto})->Args({2, kAuto})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BvhBuild)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Frame)
+    ->Args({0, 1, kAuto})->Args({0, 2, kAuto})->Args({0, 2, kNone})
+    ->Args({1, 1, kAuto})->Args({1, 2, kAuto})
+    ->Args({3, 1, kAuto})->Args({3, 2, kAuto})
+    ->Args({2, 1, kAuto})->Args({2, 2, kAuto})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace lumiflow::render

@@ -1,0 +1,152 @@
+// SPH speed: neighbour search (grid build + query, radius 2 × spacing, regular 3D block) for
+// 27k and 104k particles, and WCSPH steps of the seed's 2D block (6,400), its 3D two blocks
+// (27,648) and 3D dam breaks with wall particles (6,750 and 99,846), per phase, for 1 and 2
+// threads; the seed 2D block also without viscosity (the ∇²W pass skipped).
+// Neighbour pairs are deterministic counters; phase times are seconds per step. Every step
+// benchmark runs a fixed number of steps after 20 warm-up steps (the same work each time:
+// for the seed scenes, the fall before the impact).
+//   build/bin/lumiflow-bench-sph [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include "core/blowup.h"
+#include "core/parallel.h"
+#include "sph/neighbors/uniform_grid.h"
+#include "sph/wcsph/wcsph.h"
+
+namespace {
+
+using namespace lumiflow;
+using namespace lumiflow::sph;
+
+std::vector<Vec3> cube(int n, double s) {
+  std::vector<Vec3> p;
+  p.reserve(static_cast<std::size_t>(n) * n * n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) p.push_back(Vec3((i + 0.5) * s, (j + 0.5) * s, (k + 0.5) * s));
+  return p;
+}
+
+// Args: particles per axis, threads.
+void BM_NeighborSearch(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  ThreadScope threads(static_cast<int>(state.range(1)));
+  const double s = 0.01, r = 2 * s;
+  const auto p = cube(n, s);
+  UniformGrid<3> grid;
+  NeighborList nl;
+  for (auto _ : state) {
+    grid.build(p.data(), p.size(), Vec3(0.0), Vec3(n * s), r);
+    find_neighbors(grid, p.data(), p.size(), r, true, nl);
+    benchmark::DoNotOptimize(nl.index.data());
+  }
+  state.counters["particles"] = static_cast<double>(p.size());
+  state.counters["pairs"] = static_cast<double>(nl.pairs());
+  state.counters["ns_per_particle"] =
+      benchmark::Counter(static_cast<double>(p.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_NeighborSearch)->Args({30, 1})->Args({30, 2})->Args({47, 1})->Args({47, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// experiments/scenes/sph/block2d_seed.json
+WcsphParams seed2d() {
+  WcsphParams p;
+  p.jitter = 1.0;
+  p.pressure_kernel = KernelKind::Poly6;
+  p.kernel_constants = KernelConstants::Seed;
+  return p;
+}
+
+// experiments/scenes/sph/twoblocks3d_seed.json
+WcsphParams seed3d() {
+  WcsphParams p;
+  p.kernel_constants = KernelConstants::Seed;
+  p.dim = 3;
+  p.box_lo = {-0.02, -0.02, -0.02};
+  p.box_hi = {1.22, 1.22, 1.22};
+  p.blocks = {{{0.06, 0.06, 0.36}, {0.54, 0.54, 0.84}, {0.0, 0.0, -1.0}},
+              {{0.54, 0.54, 0.36}, {1.02, 1.02, 0.84}, {0.0, 0.0, -1.0}}};
+  p.jitter = 1.0;
+  p.stiffness = 20.0;
+  p.viscosity = 8e-5;
+  p.gravity = {0.0, 0.0, -9.8};
+  p.dt = 0.002;
+  return p;
+}
+
+WcsphParams dambreak3d() {
+  WcsphParams p;
+  p.dim = 3;
+  p.dam_a = 0.3;
+  p.tank_length = 1.8;
+  p.tank_height = 0.9;
+  p.tank_depth = 0.3;
+  p.gravity = {0.0, -9.81, 0.0};
+  p.pressure_scale = PressureScale::SoundSpeed;
+  p.sound_speed = 35.0;
+  p.viscosity_form = ViscosityForm::Muller;
+  p.viscosity = 20.0;
+  p.mass_rule = MassRule::Lattice;
+  p.walls = WallModel::Particles;
+  p.time_step = TimeStepRule::Cfl;
+  p.dt = 1e-3;
+  return p;
+}
+
+template <int Dim>
+void run_steps(benchmark::State& state, const WcsphParams& params) {
+  ThreadScope threads(static_cast<int>(state.range(0)));
+  Wcsph<Dim> s(params, 1);
+  for (int k = 0; k < 20; ++k) s.step();  // leave the initial lattice
+  const auto before = s.phase_seconds();
+  const std::int64_t steps0 = s.steps();
+  try {
+    for (auto _ : state) s.step();
+  } catch (const BlowUpError& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const double steps = static_cast<double>(s.steps() - steps0);
+  double total = 0;
+  for (int ph = 0; ph < kPhaseCount; ++ph) {
+    const double t = (s.phase_seconds()[ph] - before[ph]) / steps;
+    state.counters[std::string("s_") + kPhaseNames[ph]] = t;
+    total += t;
+  }
+  state.counters["particles"] = static_cast<double>(s.fluid().size());
+  state.counters["pairs"] = static_cast<double>(s.neighbours().pairs());
+  state.counters["us_per_particle_step"] = 1e6 * total / static_cast<double>(s.fluid().size());
+  // Peak resident memory of the whole process so far, per particle (an upper bound).
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["peak_rss_bytes_per_particle"] = 1024.0 * static_cast<double>(ru.ru_maxrss) / static_cast<double>(s.fluid().size());
+}
+
+void BM_WcsphStepSeed2D(benchmark::State& state) { run_steps<2>(state, seed2d()); }
+// The same without viscosity: the ∇²W pass is skipped when μ = 0.
+void BM_WcsphStepSeed2DNoViscosity(benchmark::State& state) {
+  WcsphParams p = seed2d();
+  p.viscosity = 0.0;
+  run_steps<2>(state, p);
+}
+void BM_WcsphStepSeed3D(benchmark::State& state) { run_steps<3>(state, seed3d()); }
+void BM_WcsphStepDamBreak3D(benchmark::State& state) { run_steps<3>(state, dambreak3d()); }
+// ~100k particles: a = 0.8 m, depth 0.5 m, spacing 0.0185: 43 × 86 × 27 = 99,846 fluid particles.
+void BM_WcsphStepDamBreak3D100k(benchmark::State& state) {
+  WcsphParams p = dambreak3d();
+  p.spacing = 0.0185;
+  p.h = 2 * p.spacing;
+  p.dam_a = 0.8;
+  p.tank_length = 4.8;
+  p.tank_height = 1.8;
+  p.tank_depth = 0.5;
+  p.sound_speed = 55.0;
+  run_steps<3>(state, p);
+}
+BENCHMARK(BM_WcsphStepSeed2D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepSeed2DNoViscosity)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepSeed3D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3D100k)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+
+}  // namespace

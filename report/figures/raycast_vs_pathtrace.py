@@ -1,0 +1,33 @@
+"""Ray cast, Whitted and path tracing on NRenderer's scenes: error against a converged reference vs time."""
+import numpy as np
+import pandas as pd
+
+
+def build(ctx):
+    rows = []
+    for c in ctx.cases:
+        rows.append({"method": c.sweep.get("method"), "spp": c.sweep.get("spp"), "time (s)": c.timings.get("render_s", np.nan),
+                     "rays": c.metrics["rays_total"], "RMSE": c.metrics["rmse"],
+                     "RMSE (ref. noise removed)": c.metrics["rmse_debiased"]})
+    df = pd.DataFrame(rows).sort_values(["method", "spp"])
+    fig, ax = ctx.new_figure(size=(6, 4.2))
+    for method, style in (("path_seed", "o-"), ("path_default", "s-")):
+        d = df[df.method == method]
+        if len(d):
+            ax.loglog(d["time (s)"], d["RMSE (ref. noise removed)"], style, label=method)
+            for _, r in d.iterrows():
+                ax.annotate(f"{int(r.spp)}", (r["time (s)"], r["RMSE (ref. noise removed)"]), fontsize=7)
+    for method, color in (("ray_cast", "grey"), ("whitted", "black")):
+        d = df[df.method == method]
+        if len(d):
+            ax.axvline(float(d["time (s)"].iloc[0]), color=color, ls="--", lw=0.8, label=f"{method} time (deterministic)")
+    ax.set_xlabel("render time (s)")
+    ax.set_ylabel("RMSE against the converged reference")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ctx.figure(fig, "Error against time. Path tracers on path_tracing_cornel (labels: samples per pixel); the seed's "
+                    "tracer (uniform hemisphere, lights found by chance) against the default (cosine sampling, "
+                    "next-event estimation with MIS). Ray cast and Whitted on ray_cast_cornel are deterministic: "
+                    "their lines mark their time.")
+    ctx.table(df.drop_duplicates(subset=["method", "rays"]), "Rays, time and error of every method (ray cast and "
+              "Whitted ignore spp; one row each).")

@@ -1,0 +1,40 @@
+"""3D smoke around the cube (seed Fig. 5): slices and an emission-absorption ray march per frame."""
+import re
+
+import numpy as np
+import pandas as pd
+
+
+def build(ctx):
+    c = ctx.cases[0]
+    steps = sorted(int(m.group(1)) for p in c.dir.glob("slice_x_*.png") if (m := re.fullmatch(r"slice_x_(\d+)", p.stem)))
+    has_volume = (c.dir / f"volume_{steps[-1]}.pfm").exists() if steps else False
+    rows = ["slice_x", "slice_y"] + (["volume"] if has_volume else [])
+    titles = {"slice_x": "y–z slice through the source (x = 6)", "slice_y": "x–z slice through the source (y = 18)",
+              "volume": "ray march along x"}
+    fig, axes = ctx.new_figure(ncols=len(steps), nrows=len(rows), size=(2.4 * len(steps), 2.5 * len(rows)))
+    axes = np.atleast_2d(axes)
+    if axes.shape[0] != len(rows):
+        axes = axes.T
+    for r, kind in enumerate(rows):
+        for k, s in enumerate(steps):
+            ax = axes[r, k]
+            ax.imshow(c.pfm(f"{kind}_{s}").clip(0, 1), interpolation="nearest")
+            ax.set_title(f"{titles[kind]}\nstep {s}" if k == 0 else f"step {s}", fontsize=7)
+            ax.axis("off")
+    ctx.figure(fig, "The framework's 12×36×36 scene (z up): smoke density on two slices through the source cell and an "
+                    "emission–absorption ray march of the density along x (white smoke, extinction 1 per unit density "
+                    "and length); the 5×5×5 cube in green.")
+    df = c.csv("steps")
+    fig, axes = ctx.new_figure(ncols=2, size=(9, 3.4))
+    axes[0].plot(df["time"], df["mass"], label="mass")
+    axes[0].set_xlabel("t (s)"); axes[0].set_ylabel("smoke mass Σρh³")
+    axes[1].semilogy(df["time"], df["max_div_after"], label="max |∇·u| after projection")
+    axes[1].semilogy(df["time"], df["iterations"], label="mgpcg iterations")
+    axes[1].set_xlabel("t (s)"); axes[1].legend(fontsize=7)
+    ctx.figure(fig, "Smoke mass, divergence left after each projection and multigrid-PCG iterations per step (3D).")
+    m = c.metrics
+    ctx.table(pd.DataFrame([{"quantity": k, "value": m[k]} for k in
+                            ("final_mass", "final_kinetic_energy", "worst_max_div", "mean_iterations", "max_iterations") if k in m] +
+                           [{"quantity": "step time (ms)", "value": 1e3 * c.timings.get("step_seconds", float("nan"))}]),
+              "Summary of the 3D run.")

@@ -1,0 +1,124 @@
+// Advection of grid quantities through a MAC velocity field (seed report §3.1 "平流",
+// semi-Lagrangian: the value at x is the old value at the departure point x − u Δt).
+//
+// Parameters (AdvectionParams, defaults):
+//   scheme     "semi_lagrangian"  or "maccormack": Selle et al. 2008, "An unconditionally
+//              stable MacCormack method"; φ̂ = A(φ), φ̃ = A⁻(φ̂) (reverse time),
+//              φ' = φ̂ + (φ − φ̃)/2, clamped to the range of the forward stencil (reverting to
+//              φ̂ outside it); second order in space and time with the rk2 back-trace
+//   backtrace  "euler"  x − Δt u(x), as the seed; or "rk2": midpoint, x − Δt u(x − ½Δt u(x))
+// Departure points are clamped to the domain box [0, n h] (the framework clamps to (n−1)h on
+// every axis, a quirk that is not copied).
+#pragma once
+#include <string>
+
+#include "core/param_reader.h"
+#include "euler/grid/mac_grid.h"
+
+namespace lumiflow::euler {
+
+enum class AdvectionScheme { SemiLagrangian, MacCormack };
+enum class Backtrace { Euler, Rk2 };
+
+struct AdvectionParams {
+  AdvectionScheme scheme = AdvectionScheme::SemiLagrangian;
+  Backtrace backtrace = Backtrace::Euler;
+
+  void read(ParamReader& r) {
+    r.get_enum("scheme", scheme, {{"semi_lagrangian", AdvectionScheme::SemiLagrangian},
+                                  {"maccormack", AdvectionScheme::MacCormack}});
+    r.get_enum("backtrace", backtrace, {{"euler", Backtrace::Euler}, {"rk2", Backtrace::Rk2}});
+  }
+};
+
+// A box of samples [lo, hi) of a field (all of it by default).
+template <int Dim>
+struct SampleBox {
+  IVec<Dim> lo{}, hi{};
+  static SampleBox all(const Field<Dim>& f) { return {IVec<Dim>(0), f.size}; }
+};
+
+template <int Dim>
+inline RVec<Dim> clamp_to_domain(RVec<Dim> x, const RVec<Dim>& size) {
+  for (int a = 0; a < Dim; ++a) x[a] = std::clamp(x[a], 0.0, size[a]);
+  return x;
+}
+
+// Departure point of the sample at x after a step dt through `vel`'s velocity.
+template <int Dim>
+inline RVec<Dim> departure_point(const MacGrid<Dim>& vel, const RVec<Dim>& x, double dt, Backtrace mode) {
+  const RVec<Dim> size = vel.domain_size();
+  const RVec<Dim> u = vel.velocity_at(x);
+  if (mode == Backtrace::Euler) return clamp_to_domain(x - dt * u, size);
+  const RVec<Dim> mid = clamp_to_domain(x - (0.5 * dt) * u, size);
+  return clamp_to_domain(x - dt * vel.velocity_at(mid), size);
+}
+
+// dst[k] = src[k] advected by dt through vel, for the samples in `box` (dst elsewhere
+// untouched), for `count` fields of the same layout that share their departure points (density
+// and temperature). src and dst must be different fields of the same shape.
+template <int Dim>
+void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* src, Field<Dim>* const* dst, int count,
+                            double dt, Backtrace backtrace, Interpolation interp, const SampleBox<Dim>& box) {
+  const double inv_h = 1.0 / vel.h;
+  const int nx = box.hi[0] - box.lo[0];
+  if (nx <= 0 || count <= 0) return;
+  std::ptrdiff_t rows = 1;
+  for (int a = 1; a < Dim; ++a) {
+    if (box.hi[a] <= box.lo[a]) return;
+    rows *= box.hi[a] - box.lo[a];
+  }
+  const Field<Dim>& layout = *src[0];
+  maybe_parallel_for(rows, rows * nx * count, [&](std::ptrdiff_t r) {
+    IVec<Dim> c;
+    std::ptrdiff_t rest = r;
+    for (int a = 1; a < Dim; ++a) {
+      const int len = box.hi[a] - box.lo[a];
+      c[a] = box.lo[a] + static_cast<int>(rest % len);
+      rest /= len;
+    }
+    c[0] = box.lo[0];
+    std::ptrdiff_t id = layout.index(c);
+    for (int i = 0; i < nx; ++i, ++id) {
+      c[0] = box.lo[0] + i;
+      RVec<Dim> x;
+      for (int a = 0; a < Dim; ++a) x[a] = (c[a] + layout.offset[a]) * vel.h;
+      const RVec<Dim> from = departure_point(vel, x, dt, backtrace);
+      for (int k = 0; k < count; ++k) dst[k]->data[static_cast<std::size_t>(id)] = sample(*src[k], from, inv_h, interp);
+    }
+  });
+}
+
+template <int Dim>
+void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>& src, Field<Dim>& dst, double dt,
+                            Backtrace backtrace, Interpolation interp, const SampleBox<Dim>& box) {
+  const Field<Dim>* s[1] = {&src};
+  Field<Dim>* d[1] = {&dst};
+  advect_semi_lagrangian(vel, s, d, 1, dt, backtrace, interp, box);
+}
+
+// Full advection of one field with the chosen scheme (linear interpolation inside MacCormack).
+template <int Dim>
+void advect(const MacGrid<Dim>& vel, const Field<Dim>& src, Field<Dim>& dst, double dt, const AdvectionParams& p,
+            Interpolation interp) {
+  const SampleBox<Dim> box = SampleBox<Dim>::all(src);
+  dst = src;
+  advect_semi_lagrangian(vel, src, dst, dt, p.backtrace, interp, box);
+  if (p.scheme == AdvectionScheme::SemiLagrangian) return;
+  Field<Dim> back = src;
+  advect_semi_lagrangian(vel, dst, back, -dt, p.backtrace, interp, box);
+  const double inv_h = 1.0 / vel.h;
+  maybe_parallel_for(src.count(), src.count(), [&](std::ptrdiff_t id) {
+    const IVec<Dim> c = src.coord(id);
+    RVec<Dim> x;
+    for (int a = 0; a < Dim; ++a) x[a] = (c[a] + src.offset[a]) * vel.h;
+    const double fwd = dst.data[static_cast<std::size_t>(id)];
+    const double corrected = fwd + 0.5 * (src.data[static_cast<std::size_t>(id)] - back.data[static_cast<std::size_t>(id)]);
+    double lo, hi;
+    stencil_range(src, departure_point(vel, x, dt, p.backtrace), inv_h, lo, hi);
+    back.data[static_cast<std::size_t>(id)] = (corrected < lo || corrected > hi) ? fwd : corrected;
+  });
+  dst.data.swap(back.data);
+}
+
+}  // namespace lumiflow::euler

@@ -1,0 +1,138 @@
+// Sampling a Field at a world position: (bi/tri)linear, and the framework's tensor-product
+// monotone cubic Hermite (framework-facts §2.4, CubicGridData::interpolate).
+//
+// Out-of-range positions are clamped to the sample lattice (constant extrapolation), which
+// is what the framework's index clamping does on the tangential axes.
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "euler/grid/field.h"
+
+namespace lumiflow::euler {
+
+enum class Interpolation { Linear, MonotoneCubic };
+
+// Continuous lattice coordinate of `x` along `axis`, clamped to [0, size-1]; returns the
+// base index (≤ size-2 when size ≥ 2) and the fraction in [0, 1].
+template <int Dim>
+inline void lattice_coordinate(const Field<Dim>& f, const RVec<Dim>& x, double inv_h, int axis, int& base,
+                               double& t) {
+  const int n = f.size[axis];
+  const double s0 = x[axis] * inv_h - f.offset[axis];
+  const double top = static_cast<double>(n - 1);
+  const double s = s0 > 0 ? (s0 < top ? s0 : top) : 0.0;  // NaN goes to 0: a blow-up is caught later, not a crash
+  base = std::min(static_cast<int>(s), std::max(n - 2, 0));
+  t = s - base;
+}
+
+// Min and max of the 2^Dim samples around x (the stencil of linear interpolation), for the
+// MacCormack clamp.
+template <int Dim>
+inline void stencil_range(const Field<Dim>& f, const RVec<Dim>& x, double inv_h, double& lo, double& hi) {
+  int b[Dim];
+  double t[Dim];
+  std::ptrdiff_t base = 0, s = 1;
+  std::ptrdiff_t step[Dim];
+  for (int a = 0; a < Dim; ++a) {
+    lattice_coordinate(f, x, inv_h, a, b[a], t[a]);
+    base += b[a] * s;
+    step[a] = f.size[a] > 1 ? s : 0;
+    s *= f.size[a];
+  }
+  lo = hi = f.data[static_cast<std::size_t>(base)];
+  for (int corner = 1; corner < (1 << Dim); ++corner) {
+    std::ptrdiff_t id = base;
+    for (int a = 0; a < Dim; ++a)
+      if (corner & (1 << a)) id += step[a];
+    const double v = f.data[static_cast<std::size_t>(id)];
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+}
+
+template <int Dim>
+inline double sample_linear(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
+  int b[Dim];
+  double t[Dim];
+  std::ptrdiff_t base = 0, s = 1;
+  std::ptrdiff_t step[Dim];
+  for (int a = 0; a < Dim; ++a) {
+    lattice_coordinate(f, x, inv_h, a, b[a], t[a]);
+    base += b[a] * s;
+    step[a] = f.size[a] > 1 ? s : 0;
+    s *= f.size[a];
+  }
+  const double* d = f.data.data() + base;
+  if constexpr (Dim == 2) {
+    const double a0 = d[0] + t[0] * (d[step[0]] - d[0]);
+    const double a1 = d[step[1]] + t[0] * (d[step[1] + step[0]] - d[step[1]]);
+    return a0 + t[1] * (a1 - a0);
+  } else {
+    static_assert(Dim == 3, "2D and 3D grids");
+    const std::ptrdiff_t sx = step[0], sy = step[1], sz = step[2];
+    auto lx = [&](const double* p) { return p[0] + t[0] * (p[sx] - p[0]); };
+    const double a00 = lx(d), a10 = lx(d + sy), a01 = lx(d + sz), a11 = lx(d + sy + sz);
+    const double b0 = a00 + t[1] * (a10 - a00), b1 = a01 + t[1] * (a11 - a01);
+    return b0 + t[2] * (b1 - b0);
+  }
+}
+
+// 1D monotone cubic Hermite on q1..q4 at fraction t between q2 and q3. The tangents
+// (q3-q1)/2 and (q4-q2)/2 are clamped to the sign of Δq = q3-q2 (zero when Δq = 0), as the
+// framework does. (The framework's `else if (deltaq < 0.0001)` quirk, which also treats
+// small positive Δq as negative, is not copied.)
+inline double monotone_cubic_1d(double q1, double q2, double q3, double q4, double t) {
+  const double dq = q3 - q2;
+  double d1 = 0.5 * (q3 - q1), d2 = 0.5 * (q4 - q2);
+  if (dq > 0) {
+    d1 = std::max(d1, 0.0);
+    d2 = std::max(d2, 0.0);
+  } else if (dq < 0) {
+    d1 = std::min(d1, 0.0);
+    d2 = std::min(d2, 0.0);
+  } else {
+    d1 = d2 = 0.0;
+  }
+  const double a3 = d1 + d2 - 2.0 * dq;
+  const double a2 = 3.0 * dq - 2.0 * d1 - d2;
+  return ((a3 * t + a2) * t + d1) * t + q2;
+}
+
+template <int Dim>
+inline double sample_cubic(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
+  // Per axis: four indices base-1..base+2, clamped to the lattice (edge stencils clamped).
+  std::ptrdiff_t off[Dim][4];
+  double t[Dim];
+  std::ptrdiff_t s = 1;
+  for (int a = 0; a < Dim; ++a) {
+    int b;
+    lattice_coordinate(f, x, inv_h, a, b, t[a]);
+    for (int k = 0; k < 4; ++k) off[a][k] = std::clamp(b - 1 + k, 0, f.size[a] - 1) * s;
+    s *= f.size[a];
+  }
+  const double* d = f.data.data();
+  auto row = [&](std::ptrdiff_t o) {
+    return monotone_cubic_1d(d[o + off[0][0]], d[o + off[0][1]], d[o + off[0][2]], d[o + off[0][3]], t[0]);
+  };
+  if constexpr (Dim == 2) {
+    double q[4];
+    for (int k = 0; k < 4; ++k) q[k] = row(off[1][k]);
+    return monotone_cubic_1d(q[0], q[1], q[2], q[3], t[1]);
+  } else {
+    double r[4];
+    for (int m = 0; m < 4; ++m) {
+      double q[4];
+      for (int k = 0; k < 4; ++k) q[k] = row(off[1][k] + off[2][m]);
+      r[m] = monotone_cubic_1d(q[0], q[1], q[2], q[3], t[1]);
+    }
+    return monotone_cubic_1d(r[0], r[1], r[2], r[3], t[2]);
+  }
+}
+
+template <int Dim>
+inline double sample(const Field<Dim>& f, const RVec<Dim>& x, double inv_h, Interpolation mode) {
+  return mode == Interpolation::Linear ? sample_linear(f, x, inv_h) : sample_cubic(f, x, inv_h);
+}
+
+}  // namespace lumiflow::euler

@@ -1,0 +1,238 @@
+#include "euler/projection/multigrid.h"
+
+#include <algorithm>
+
+namespace lumiflow::euler {
+
+template <int Dim>
+void Multigrid<Dim>::build(const PoissonLevel<Dim>& fine, int smoothing) {
+  fine_ = &fine;
+  smoothing_ = smoothing;
+  coarse_.clear();
+  transfer_.clear();
+  const PoissonLevel<Dim>* f = &fine;
+  while (true) {
+    IVec<Dim> ratio, nc;
+    bool any = false;
+    for (int a = 0; a < Dim; ++a) {
+      ratio[a] = f->n[a] >= 4 ? 2 : 1;
+      nc[a] = ratio[a] == 2 ? (f->n[a] + 1) / 2 : f->n[a];
+      any = any || ratio[a] == 2;
+    }
+    if (!any) break;
+    PoissonLevel<Dim> c;
+    c.allocate(nc);
+    // Rediscretised coarse links: fine links that cross a coarse face, divided by r_a.
+    Field<Dim> fshape(f->n, RVec<Dim>(0.5));
+    fshape.data.clear();
+    for (std::ptrdiff_t id = 0; id < volume<Dim>(f->n); ++id) {
+      const IVec<Dim> fc = fshape.coord(id);
+      const std::ptrdiff_t fp = f->padded(fc);
+      IVec<Dim> cc;
+      for (int a = 0; a < Dim; ++a) cc[a] = fc[a] / ratio[a];
+      const std::ptrdiff_t cpid = c.padded(cc);
+      for (int a = 0; a < Dim; ++a) {
+        const double w = f->cp[a][fp];
+        if (w <= 0 || fc[a] + 1 >= f->n[a]) continue;
+        if ((fc[a] + 1) / ratio[a] != cc[a]) c.cp[a][cpid] += w / ratio[a];
+      }
+    }
+    c.finalize();
+    Transfer t;
+    for (int a = 0; a < Dim; ++a) {
+      t.own[a].resize(static_cast<std::size_t>(f->n[a]));
+      t.other[a].resize(static_cast<std::size_t>(f->n[a]));
+      for (int i = 0; i < f->n[a]; ++i) {
+        const int I = i / ratio[a];
+        int O = ratio[a] == 1 ? I : ((i % 2 == 0) ? I - 1 : I + 1);
+        if (O < 0 || O >= nc[a]) O = I;
+        t.own[a][static_cast<std::size_t>(i)] = I;
+        t.other[a][static_cast<std::size_t>(i)] = O;
+      }
+    }
+    t.planes = nc[Dim - 1];
+    t.fine_planes.assign(static_cast<std::size_t>(t.planes), {});
+    for (int k = 0; k < f->n[Dim - 1]; ++k) t.fine_planes[static_cast<std::size_t>(k / ratio[Dim - 1])].push_back(k);
+    t.allowed.assign(static_cast<std::size_t>(f->size), 0);
+    for (std::ptrdiff_t id = 0; id < volume<Dim>(f->n); ++id) {
+      const IVec<Dim> fc = fshape.coord(id);
+      const std::ptrdiff_t fp = f->padded(fc);
+      std::uint8_t bits = 0;
+      for (int a = 0; a < Dim; ++a) {
+        if (t.other[a][static_cast<std::size_t>(fc[a])] == t.own[a][static_cast<std::size_t>(fc[a])]) continue;
+        const double link = (fc[a] % 2 == 0) ? f->cp[a][fp - f->stride[a]] : f->cp[a][fp];
+        if (link > 0) bits |= static_cast<std::uint8_t>(1u << a);
+      }
+      t.allowed[static_cast<std::size_t>(fp)] = bits;
+    }
+    coarse_.push_back(std::move(c));
+    transfer_.push_back(std::move(t));
+    f = &coarse_.back();
+  }
+  const int L = levels();
+  b_.assign(static_cast<std::size_t>(L), {});
+  x_.assign(static_cast<std::size_t>(L), {});
+  r_.assign(static_cast<std::size_t>(L), {});
+  for (int l = 0; l < L; ++l) {
+    if (l > 0) {
+      b_[static_cast<std::size_t>(l)] = level(l).vector();
+      x_[static_cast<std::size_t>(l)] = level(l).vector();
+    }
+    r_[static_cast<std::size_t>(l)] = level(l).vector();
+  }
+}
+
+template <int Dim>
+void Multigrid<Dim>::smooth(int l, const std::vector<double>& b, std::vector<double>& x, bool forward,
+                            int sweeps) const {
+  const PoissonLevel<Dim>& A = level(l);
+  for (int s = 0; s < sweeps; ++s) {
+    A.gauss_seidel_colour(b, x, forward ? 0 : 1, 1.0);
+    A.gauss_seidel_colour(b, x, forward ? 1 : 0, 1.0);
+  }
+}
+
+// The prolongation weights of one fine cell: per axis (own, other) coarse padded offsets and
+// weights (¾, ¼), or (1, 0) when the ¼ neighbour is absent or not linked.
+template <int Dim>
+struct CellWeights {
+  std::ptrdiff_t off[Dim][2];
+  double w[Dim][2];
+};
+
+template <int Dim>
+static inline std::ptrdiff_t fine_base(const PoissonLevel<Dim>& F, std::ptrdiff_t r, int* coord) {
+  std::ptrdiff_t rest = r;
+  for (int a = 1; a < Dim; ++a) {
+    coord[a] = static_cast<int>(rest % F.n[a]);
+    rest /= F.n[a];
+  }
+  return F.row_base[static_cast<std::size_t>(r)];
+}
+
+// Visits every fine cell of one fine row with its weights: f(fine padded index, weights).
+template <int Dim, class Fn>
+static inline void for_row_weights(const PoissonLevel<Dim>& F, const PoissonLevel<Dim>& C,
+                                   const typename Multigrid<Dim>::Transfer& t, std::ptrdiff_t r, Fn&& f) {
+  int rc[Dim];
+  const std::ptrdiff_t base = fine_base(F, r, rc);
+  CellWeights<Dim> cw;
+  std::ptrdiff_t row_off[2][2] = {{0, 0}, {0, 0}};  // (axis 1, axis 2) offsets of own/other
+  for (int a = 1; a < Dim; ++a) {
+    row_off[a - 1][0] = (t.own[a][static_cast<std::size_t>(rc[a])] + 1) * C.stride[a];
+    row_off[a - 1][1] = (t.other[a][static_cast<std::size_t>(rc[a])] + 1) * C.stride[a];
+  }
+  for (int i = 0; i < F.n[0]; ++i) {
+    const std::ptrdiff_t fid = base + i;
+    if (F.diag[fid] <= 0) continue;
+    const unsigned m = t.allowed[static_cast<std::size_t>(fid)];
+    cw.off[0][0] = t.own[0][static_cast<std::size_t>(i)] + 1;
+    cw.off[0][1] = t.other[0][static_cast<std::size_t>(i)] + 1;
+    for (int a = 0; a < Dim; ++a) {
+      if (a > 0) {
+        cw.off[a][0] = row_off[a - 1][0];
+        cw.off[a][1] = row_off[a - 1][1];
+      }
+      const bool use = (m >> a) & 1u;
+      cw.w[a][0] = use ? 0.75 : 1.0;
+      cw.w[a][1] = use ? 0.25 : 0.0;
+    }
+    f(fid, cw);
+  }
+}
+
+template <int Dim>
+void Multigrid<Dim>::restrict_to(int l, const std::vector<double>& fr, std::vector<double>& cb) const {
+  // b_c = Pᵀ r, as a scatter from the fine cells. Fine planes of coarse plane K (last axis)
+  // write to coarse planes K-1..K+1, so planes K ≡ colour (mod 3) are independent; each coarse
+  // value receives its contributions in a fixed order (deterministic for any thread count).
+  const PoissonLevel<Dim>& F = level(l);
+  const PoissonLevel<Dim>& C = level(l + 1);
+  const Transfer& t = transfer_[static_cast<std::size_t>(l)];
+  std::fill(cb.begin(), cb.end(), 0.0);
+  double* out = cb.data();
+  const std::ptrdiff_t rows_per_plane = F.rows() / F.n[Dim - 1];
+  for (int colour = 0; colour < 3; ++colour) {
+    const std::ptrdiff_t planes = (t.planes - colour + 2) / 3;
+    maybe_parallel_for(planes, F.size / 3, [&](std::ptrdiff_t q) {
+      const int K = colour + 3 * static_cast<int>(q);
+      for (int k : t.fine_planes[static_cast<std::size_t>(K)])
+        for (std::ptrdiff_t rr = 0; rr < rows_per_plane; ++rr)
+          for_row_weights<Dim>(F, C, t, k * rows_per_plane + rr, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
+            const double v = fr[fid];
+            if constexpr (Dim == 2) {
+              for (int b = 0; b < 2; ++b)
+                for (int a = 0; a < 2; ++a) out[cw.off[1][b] + cw.off[0][a]] += cw.w[1][b] * cw.w[0][a] * v;
+            } else {
+              for (int c = 0; c < 2; ++c)
+                for (int b = 0; b < 2; ++b) {
+                  const double wcb = cw.w[2][c] * cw.w[1][b];
+                  const std::ptrdiff_t o = cw.off[2][c] + cw.off[1][b];
+                  for (int a = 0; a < 2; ++a) out[o + cw.off[0][a]] += wcb * cw.w[0][a] * v;
+                }
+            }
+          });
+    });
+  }
+  C.for_rows([&](std::ptrdiff_t, std::ptrdiff_t base) {
+    for (std::ptrdiff_t c = base; c < base + C.n[0]; ++c)
+      if (C.diag[c] <= 0) out[c] = 0.0;
+  });
+}
+
+template <int Dim>
+void Multigrid<Dim>::prolong_add(int l, const std::vector<double>& cx, std::vector<double>& fx) const {
+  const PoissonLevel<Dim>& F = level(l);
+  const PoissonLevel<Dim>& C = level(l + 1);
+  const Transfer& t = transfer_[static_cast<std::size_t>(l)];
+  const double* in = cx.data();
+  maybe_parallel_for(F.rows(), F.size, [&](std::ptrdiff_t r) {
+    for_row_weights<Dim>(F, C, t, r, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
+      double s = 0.0;
+      if constexpr (Dim == 2) {
+        for (int b = 0; b < 2; ++b)
+          for (int a = 0; a < 2; ++a) s += cw.w[1][b] * cw.w[0][a] * in[cw.off[1][b] + cw.off[0][a]];
+      } else {
+        for (int c = 0; c < 2; ++c)
+          for (int b = 0; b < 2; ++b) {
+            const double wcb = cw.w[2][c] * cw.w[1][b];
+            const std::ptrdiff_t o = cw.off[2][c] + cw.off[1][b];
+            for (int a = 0; a < 2; ++a) s += wcb * cw.w[0][a] * in[o + cw.off[0][a]];
+          }
+      }
+      fx[fid] += s;
+    });
+  });
+}
+
+template <int Dim>
+void Multigrid<Dim>::cycle(int l, const std::vector<double>& b, std::vector<double>& x) {
+  const PoissonLevel<Dim>& A = level(l);
+  if (l == levels() - 1) {
+    std::fill(x.begin(), x.end(), 0.0);
+    smooth(l, b, x, true, 20);
+    smooth(l, b, x, false, 20);
+    return;
+  }
+  // Pre-smoothing from x = 0 (the first red half sweep needs no zeroed x, see
+  // gauss_seidel_red_from_zero): identical to zeroing x and sweeping.
+  A.gauss_seidel_red_from_zero(b, x);
+  A.gauss_seidel_colour(b, x, 1, 1.0);
+  smooth(l, b, x, true, smoothing_ - 1);
+  std::vector<double>& r = r_[static_cast<std::size_t>(l)];
+  A.residual(b, x, r);
+  restrict_to(l, r, b_[static_cast<std::size_t>(l + 1)]);
+  cycle(l + 1, b_[static_cast<std::size_t>(l + 1)], x_[static_cast<std::size_t>(l + 1)]);
+  prolong_add(l, x_[static_cast<std::size_t>(l + 1)], x);
+  smooth(l, b, x, false, smoothing_);
+}
+
+template <int Dim>
+void Multigrid<Dim>::vcycle(const std::vector<double>& r, std::vector<double>& z) {
+  cycle(0, r, z);
+}
+
+template class Multigrid<2>;
+template class Multigrid<3>;
+
+}  // namespace lumiflow::euler

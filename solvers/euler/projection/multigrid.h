@@ -1,0 +1,60 @@
+// Geometric multigrid hierarchy for the cell-centred pressure Poisson system, used as the
+// preconditioner of mgpcg (in the spirit of McAdams, Sifakis, Teran 2010, "A parallel
+// multigrid Poisson solver for fluids simulation on large grids").
+//
+//  - Coarsening: an axis with ≥ 4 cells is halved (n_c = ⌈n/2⌉), others are kept, until no
+//    axis can be halved.
+//  - Coarse operator: rediscretised from the fine links. A coarse link across a coarse face
+//    normal to axis a is (Σ fine links crossing that face)/r_a, r_a ∈ {1, 2} the ratio on
+//    axis a; this is −H²∇² scaled to match the restriction below, and it follows solids
+//    (partially blocked coarse faces get partial weights).
+//  - Prolongation P: cell-centred (bi/tri)linear, 1D weights ¾ (own coarse cell) and ¼ (the
+//    next one towards the fine cell). All weight goes to the own cell when the fine cell has
+//    no link in that direction (domain wall or solid: interpolating across a thin plate would
+//    couple pressures the plate separates; without this the iteration count grows with the
+//    grid on the seed's plate scene). Rows of fine cells and columns of coarse cells without
+//    equation are zero.
+//  - Restriction R = Pᵀ, so that with a symmetric smoother (red→black before, black→red
+//    after) and a symmetric coarsest solve the V-cycle is a symmetric preconditioner.
+//  - Coarsest level: 20 symmetric red–black Gauss–Seidel sweeps.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "euler/projection/poisson_system.h"
+
+namespace lumiflow::euler {
+
+template <int Dim>
+class Multigrid {
+ public:
+  void build(const PoissonLevel<Dim>& fine, int smoothing);
+  // z = V-cycle applied to r (z is overwritten).
+  void vcycle(const std::vector<double>& r, std::vector<double>& z);
+  int levels() const { return static_cast<int>(coarse_.size()) + 1; }
+  const PoissonLevel<Dim>& level(int l) const { return l == 0 ? *fine_ : coarse_[static_cast<std::size_t>(l - 1)]; }
+
+ public:
+  struct Transfer {  // between level l (fine) and l+1 (coarse)
+    // per axis and fine index: its own coarse cell and the ¼-weight neighbour (= own if none)
+    std::array<std::vector<int>, Dim> own, other;
+    // fine padded cell: bit a set if the ¼ neighbour on axis a exists and is used
+    std::vector<std::uint8_t> allowed;
+    int planes = 0;  // coarse cells along the last axis
+    std::vector<std::vector<int>> fine_planes;  // per coarse plane (last axis) its fine planes
+  };
+
+ private:
+  void smooth(int l, const std::vector<double>& b, std::vector<double>& x, bool forward, int sweeps) const;
+  void restrict_to(int l, const std::vector<double>& fine_r, std::vector<double>& coarse_b) const;
+  void prolong_add(int l, const std::vector<double>& coarse_x, std::vector<double>& fine_x) const;
+  void cycle(int l, const std::vector<double>& b, std::vector<double>& x);
+
+  const PoissonLevel<Dim>* fine_ = nullptr;
+  std::vector<PoissonLevel<Dim>> coarse_;
+  std::vector<Transfer> transfer_;
+  std::vector<std::vector<double>> b_, x_, r_;  // per level work vectors (index 0 unused for b/x)
+  int smoothing_ = 2;
+};
+
+}  // namespace lumiflow::euler

@@ -1,0 +1,242 @@
+// The pressure Poisson system A p = b of the projection (seed eq. (9)-(14)), in the
+// 5-point (2D) / 7-point (3D) form with solid neighbours dropped from the stencil:
+//
+//   (A p)_c = diag_c p_c − Σ_{fluid neighbours n} w_cn p_n,    diag_c = Σ_n w_cn
+//
+// On the fine grid w_cn = 1 between two fluid cells and 0 otherwise, so diag_c is the
+// "number of valid neighbours" of eq. (14) and A = −h²∇²_h (symmetric positive
+// semi-definite; constants per connected fluid region span its null space).
+//
+// Storage is *padded*: one ghost layer on every side holds zeros, so that stencil loops are
+// branch-free. A link coefficient cp[a][c] couples cell c and c + stride[a]. Vectors of a
+// level are padded too (ghost and solid entries are 0). Coarse multigrid levels reuse the
+// same struct with fractional link weights.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/parallel.h"
+#include "euler/grid/field.h"
+#include "euler/grid/loops.h"
+
+namespace lumiflow::euler {
+
+template <int Dim>
+struct PoissonLevel {
+  IVec<Dim> n{};                          // interior cells per axis
+  IVec<Dim> np{};                         // padded size, n + 2
+  std::array<std::ptrdiff_t, Dim> stride{};
+  std::ptrdiff_t size = 0;                // padded cell count
+  std::vector<double> diag, inv_diag;     // 0 on ghosts and on cells without equation
+  std::array<std::vector<double>, Dim> cp;
+  std::vector<std::ptrdiff_t> row_base;   // padded index of (0, j, k) for each interior row
+  std::vector<std::uint8_t> row_parity;   // (j + k) mod 2
+  std::vector<int> component;             // connected fluid region, -1 elsewhere
+  int components = 0;
+  std::ptrdiff_t unknowns = 0;            // cells with an equation
+
+  void allocate(const IVec<Dim>& cells) {
+    n = cells;
+    std::ptrdiff_t s = 1;
+    for (int a = 0; a < Dim; ++a) {
+      np[a] = n[a] + 2;
+      stride[a] = s;
+      s *= np[a];
+    }
+    size = s;
+    diag.assign(static_cast<std::size_t>(size), 0.0);
+    inv_diag.assign(static_cast<std::size_t>(size), 0.0);
+    for (int a = 0; a < Dim; ++a) cp[a].assign(static_cast<std::size_t>(size), 0.0);
+    const std::ptrdiff_t rows = volume<Dim>(n) / n[0];
+    row_base.resize(static_cast<std::size_t>(rows));
+    row_parity.resize(static_cast<std::size_t>(rows));
+    for (std::ptrdiff_t r = 0; r < rows; ++r) {
+      std::ptrdiff_t rest = r, base = 1, parity = 0;
+      for (int a = 1; a < Dim; ++a) {
+        const std::ptrdiff_t c = rest % n[a];
+        rest /= n[a];
+        base += (c + 1) * stride[a];
+        parity += c;
+      }
+      row_base[static_cast<std::size_t>(r)] = base;
+      row_parity[static_cast<std::size_t>(r)] = static_cast<std::uint8_t>(parity & 1);
+    }
+  }
+  std::ptrdiff_t rows() const { return static_cast<std::ptrdiff_t>(row_base.size()); }
+  // Padded index of interior cell c.
+  std::ptrdiff_t padded(const IVec<Dim>& c) const {
+    std::ptrdiff_t id = 0;
+    for (int a = 0; a < Dim; ++a) id += (c[a] + 1) * stride[a];
+    return id;
+  }
+  std::vector<double> vector() const { return std::vector<double>(static_cast<std::size_t>(size), 0.0); }
+
+  // diag from the links; cells without a link get no equation (inv_diag 0, vector value 0).
+  void finalize() {
+    unknowns = 0;
+    for (std::ptrdiff_t r = 0; r < rows(); ++r) {
+      const std::ptrdiff_t b = row_base[static_cast<std::size_t>(r)];
+      for (std::ptrdiff_t c = b; c < b + n[0]; ++c) {
+        double d = 0.0;
+        for (int a = 0; a < Dim; ++a) d += cp[a][c] + cp[a][c - stride[a]];
+        diag[c] = d;
+        inv_diag[c] = d > 0 ? 1.0 / d : 0.0;
+        if (d > 0) ++unknowns;
+      }
+    }
+    label_components();
+  }
+
+  // Connected regions of cells with an equation (flood fill over the links).
+  void label_components() {
+    component.assign(static_cast<std::size_t>(size), -1);
+    components = 0;
+    std::vector<std::ptrdiff_t> stack;
+    for (std::ptrdiff_t r = 0; r < rows(); ++r) {
+      const std::ptrdiff_t b = row_base[static_cast<std::size_t>(r)];
+      for (std::ptrdiff_t c0 = b; c0 < b + n[0]; ++c0) {
+        if (diag[c0] <= 0 || component[c0] >= 0) continue;
+        const int label = components++;
+        component[c0] = label;
+        stack.push_back(c0);
+        while (!stack.empty()) {
+          const std::ptrdiff_t c = stack.back();
+          stack.pop_back();
+          for (int a = 0; a < Dim; ++a) {
+            const std::ptrdiff_t up = c + stride[a], dn = c - stride[a];
+            if (cp[a][c] > 0 && component[up] < 0) { component[up] = label; stack.push_back(up); }
+            if (cp[a][dn] > 0 && component[dn] < 0) { component[dn] = label; stack.push_back(dn); }
+          }
+        }
+      }
+    }
+  }
+
+  // Σ_a w (x_{c+s} + x_{c-s}) at c: the off-diagonal part of the stencil.
+  double neighbour_sum(const double* x, std::ptrdiff_t c) const { return Stencil(*this).sum(x, c); }
+
+  // The stencil with its arrays hoisted into locals (the hot loops use this).
+  struct Stencil {
+    const double* w[Dim];
+    std::ptrdiff_t s[Dim];
+    explicit Stencil(const PoissonLevel& L) {
+      for (int a = 0; a < Dim; ++a) {
+        w[a] = L.cp[a].data();
+        s[a] = L.stride[a];
+      }
+    }
+    double sum(const double* x, std::ptrdiff_t c) const {
+      double t = w[0][c] * x[c + 1] + w[0][c - 1] * x[c - 1];
+      for (int a = 1; a < Dim; ++a) t += w[a][c] * x[c + s[a]] + w[a][c - s[a]] * x[c - s[a]];
+      return t;
+    }
+  };
+
+  template <class F>
+  void for_rows(F&& f) const {
+    maybe_parallel_for(rows(), size, [&](std::ptrdiff_t r) { f(r, row_base[static_cast<std::size_t>(r)]); });
+  }
+
+  // y = A x
+  void apply(const std::vector<double>& x, std::vector<double>& y) const {
+    const double* xp = x.data();
+    const Stencil st(*this);
+    const double* d = diag.data();
+    double* yp = y.data();
+    for_rows([&](std::ptrdiff_t, std::ptrdiff_t b) {
+      for (std::ptrdiff_t c = b; c < b + n[0]; ++c) yp[c] = d[c] * xp[c] - st.sum(xp, c);
+    });
+  }
+  // r = b − A x
+  void residual(const std::vector<double>& b, const std::vector<double>& x, std::vector<double>& r) const {
+    const double* xp = x.data();
+    const double* bp = b.data();
+    const double* d = diag.data();
+    double* rp = r.data();
+    const Stencil st(*this);
+    for_rows([&](std::ptrdiff_t, std::ptrdiff_t base) {
+      for (std::ptrdiff_t c = base; c < base + n[0]; ++c)
+        rp[c] = d[c] > 0 ? bp[c] - (d[c] * xp[c] - st.sum(xp, c)) : 0.0;
+    });
+  }
+  // One (over-)relaxed Gauss–Seidel half sweep on the cells of one colour ((i+j+k) mod 2).
+  void gauss_seidel_colour(const std::vector<double>& b, std::vector<double>& x, int colour, double omega) const {
+    double* xp = x.data();
+    const double* bp = b.data();
+    const double* id = inv_diag.data();
+    const Stencil st(*this);
+    const bool plain = omega == 1.0;
+    for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
+      const std::ptrdiff_t first = (colour + row_parity[static_cast<std::size_t>(r)]) & 1;
+      if (plain) {
+        for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = id[c] * (bp[c] + st.sum(xp, c));
+      } else {
+        for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) {
+          const double gs = id[c] * (bp[c] + st.sum(xp, c));
+          xp[c] = xp[c] + omega * (gs - xp[c]);
+        }
+      }
+    });
+  }
+  // The first red half sweep from x = 0: red cells only see black neighbours, which are 0, so
+  // x_red = D⁻¹ b. Writes every red interior cell; with the black half sweep that follows,
+  // x is fully defined without zeroing it first.
+  void gauss_seidel_red_from_zero(const std::vector<double>& b, std::vector<double>& x) const {
+    double* xp = x.data();
+    const double* bp = b.data();
+    const double* id = inv_diag.data();
+    for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
+      const std::ptrdiff_t first = row_parity[static_cast<std::size_t>(r)] & 1;
+      for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = id[c] * bp[c];
+    });
+  }
+  // Removes the mean of v over each connected region (projects onto the range of A).
+  void remove_null_space(std::vector<double>& v) const {
+    std::vector<double> sum(static_cast<std::size_t>(components), 0.0);
+    std::vector<std::ptrdiff_t> count(static_cast<std::size_t>(components), 0);
+    for (std::ptrdiff_t c = 0; c < size; ++c)
+      if (component[c] >= 0) {
+        sum[static_cast<std::size_t>(component[c])] += v[c];
+        ++count[static_cast<std::size_t>(component[c])];
+      }
+    for (int k = 0; k < components; ++k) sum[static_cast<std::size_t>(k)] /= static_cast<double>(count[static_cast<std::size_t>(k)]);
+    for (std::ptrdiff_t c = 0; c < size; ++c)
+      if (component[c] >= 0) v[c] -= sum[static_cast<std::size_t>(component[c])];
+  }
+};
+
+inline double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  return blocked_sum(static_cast<std::ptrdiff_t>(a.size()), [&](std::ptrdiff_t i) { return a[i] * b[i]; });
+}
+inline double norm2(const std::vector<double>& a) { return std::sqrt(dot(a, a)); }
+inline double max_abs(const std::vector<double>& a) {
+  return blocked_max(static_cast<std::ptrdiff_t>(a.size()), [&](std::ptrdiff_t i) { return std::abs(a[i]); }, 0.0);
+}
+
+// The fine-level system of a grid with the given solid mask (cells, axis 0 fastest).
+template <int Dim>
+PoissonLevel<Dim> build_fine_level(const IVec<Dim>& n, const std::vector<std::uint8_t>& solid) {
+  PoissonLevel<Dim> L;
+  L.allocate(n);
+  Field<Dim> shape(n, RVec<Dim>(0.5));
+  shape.data.clear();
+  auto fluid = [&](const IVec<Dim>& c) {
+    for (int a = 0; a < Dim; ++a)
+      if (c[a] < 0 || c[a] >= n[a]) return false;
+    return solid[static_cast<std::size_t>(shape.index(c))] == 0;
+  };
+  for (std::ptrdiff_t id = 0; id < volume<Dim>(n); ++id) {
+    const IVec<Dim> c = shape.coord(id);
+    if (!fluid(c)) continue;
+    const std::ptrdiff_t p = L.padded(c);
+    for (int a = 0; a < Dim; ++a)
+      if (fluid(c + unit<Dim>(a))) L.cp[a][p] = 1.0;
+  }
+  L.finalize();
+  return L;
+}
+
+}  // namespace lumiflow::euler

@@ -1,0 +1,78 @@
+#include "euler/projection/projection.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lumiflow::euler {
+
+template <int Dim>
+void Projection<Dim>::rebuild(const MacGrid<Dim>& grid) {
+  A_ = build_fine_level<Dim>(grid.n, grid.solid);
+  n_ = grid.n;
+  mask_ = grid.solid;
+  if (!solver_) solver_ = make_poisson_solver<Dim>(params_.poisson);
+  solver_->setup(A_);
+  b_ = A_.vector();
+  p_ = A_.vector();
+  built_ = true;
+}
+
+template <int Dim>
+ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho) {
+  if (!built_ || !(n_ == g.n) || mask_ != g.solid) rebuild(g);
+  ProjectionStats s;
+  const PoissonLevel<Dim>& A = A_;
+  // 1. right-hand side, eq. (12)-(13)
+  const double scale = -rho * g.h * g.h / dt;
+  const Field<Dim>& shape = g.density;
+  std::vector<double> row_max(static_cast<std::size_t>(A.rows()), 0.0);
+  A.for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
+    IVec<Dim> c = shape.coord(r * g.n[0]);
+    double m = 0.0;
+    for (int i = 0; i < g.n[0]; ++i) {
+      c[0] = i;
+      const std::ptrdiff_t pc = base + i;
+      if (g.solid[static_cast<std::size_t>(shape.index(c))]) continue;
+      const double d = g.divergence(c);
+      m = std::max(m, std::abs(d));
+      b_[pc] = A.diag[pc] > 0 ? scale * d : 0.0;  // an isolated fluid cell has no equation
+    }
+    row_max[static_cast<std::size_t>(r)] = m;
+  });
+  s.max_divergence_before = *std::max_element(row_max.begin(), row_max.end());
+  if (params_.compatible_rhs) {
+    std::vector<double> before = b_;
+    A.remove_null_space(b_);
+    double mean = 0.0;
+    for (std::ptrdiff_t c = 0; c < A.size; ++c)
+      if (A.diag[c] > 0) { mean = std::max(mean, std::abs((before[c] - b_[c]) / scale)); }
+    s.mean_divergence = mean;
+  }
+  // 2. solve A p = b from p = 0 (no warm start: every solver gets the same problem)
+  std::fill(p_.begin(), p_.end(), 0.0);
+  s.poisson = solver_->solve(A, b_, p_);
+  // 3. velocity update on faces between two fluid cells, eq. (15)-(16)
+  const double k = dt / (rho * g.h);
+  for (int a = 0; a < Dim; ++a) {
+    Field<Dim>& u = g.vel[a];
+    const std::ptrdiff_t st = A.stride[a];
+    const std::vector<double>& link = A.cp[a];
+    maybe_parallel_for(u.count() / u.size[0], u.count(), [&](std::ptrdiff_t r) {
+      IVec<Dim> f = u.coord(r * u.size[0]);
+      for (int i = 0; i < u.size[0]; ++i) {
+        f[0] = i;
+        if (f[a] == 0 || f[a] == g.n[a]) continue;
+        const std::ptrdiff_t pc = A.padded(f);  // cell on the high side of the face
+        if (link[pc - st] <= 0) continue;       // a boundary face keeps its value
+        u.data[static_cast<std::size_t>(r * u.size[0] + i)] -= k * (p_[pc] - p_[pc - st]);
+      }
+    });
+  }
+  s.max_divergence_after = g.max_abs_divergence();
+  return s;
+}
+
+template class Projection<2>;
+template class Projection<3>;
+
+}  // namespace lumiflow::euler

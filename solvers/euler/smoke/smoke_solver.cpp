@@ -1,0 +1,221 @@
+#include "euler/smoke/smoke_solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "core/blowup.h"
+
+namespace lumiflow::euler {
+
+void SmokeParams::read(ParamReader& r) {
+  r.get("dt", dt).get("air_density", air_density).get("ambient_temperature", ambient_temperature);
+  r.get("alpha", alpha).get("beta", beta).get("restrict_scalars", restrict_scalars).get("max_speed", max_speed);
+  r.check("dt", dt > 0 && std::isfinite(dt), "a positive, finite time step");
+  r.check("air_density", air_density > 0, "a positive density");
+  r.check("max_speed", max_speed > 0, "a positive speed");
+  r.get_enum("scalar_interpolation", scalar_interpolation,
+             {{"monotone_cubic", Interpolation::MonotoneCubic}, {"linear", Interpolation::Linear}});
+  if (r.has("advection")) {
+    ParamReader a = r.child("advection");
+    advection.read(a);
+    a.finish();
+  }
+  if (r.has("projection")) {
+    ParamReader pr = r.child("projection");
+    projection.poisson.read(pr);
+    pr.get("compatible_rhs", projection.compatible_rhs);
+    pr.finish();
+  }
+}
+
+const char* phase_name(int phase) {
+  static const char* names[kPhaseCount] = {"sources", "advect_velocity", "buoyancy", "walls", "project", "advect_scalars"};
+  return names[phase];
+}
+
+template <int Dim>
+SmokeSolver<Dim>::SmokeSolver(const Scene<Dim>& scene, const SmokeParams& params)
+    : p_(params),
+      grid_(scene.size, scene.cell_size, params.ambient_temperature),
+      old_(scene.size, scene.cell_size),
+      projection_(params.projection),
+      sources_(scene.sources) {
+  for (const SolidBox<Dim>& b : scene.solids)
+    for (std::ptrdiff_t id = 0; id < grid_.cell_count(); ++id) {
+      const IVec<Dim> c = grid_.density.coord(id);
+      bool in = true;
+      for (int a = 0; a < Dim; ++a) in = in && c[a] >= b.lo[a] && c[a] <= b.hi[a];
+      if (in) grid_.solid[static_cast<std::size_t>(id)] = 1;
+    }
+  has_solids_ = grid_.has_solids();
+  for (std::ptrdiff_t id = 0; id < grid_.cell_count(); ++id)
+    if (grid_.solid[static_cast<std::size_t>(id)]) solid_cells_.push_back(id);
+  if (has_solids_)
+    for (int a = 0; a < Dim; ++a)
+      for (std::ptrdiff_t id = 0; id < grid_.vel[a].count(); ++id) {
+        const IVec<Dim> f = grid_.vel[a].coord(id);
+        if (f[a] > 0 && f[a] < grid_.n[a] && grid_.boundary_face(a, f)) solid_faces_[a].push_back(id);
+      }
+}
+
+template <int Dim>
+void SmokeSolver<Dim>::check(const char* phase) const {
+  if (!(last_max_speed_ <= p_.max_speed))
+    throw BlowUpError(step_, phase,
+                      std::isfinite(last_max_speed_) ? "face speed " + std::to_string(last_max_speed_) + " exceeds max_speed " +
+                                                           std::to_string(p_.max_speed)
+                                                     : std::string("non-finite velocity"));
+}
+
+// Phase 1 (framework-facts §2.4 updateSources): T, ρ_smoke and the low-face velocities of
+// every source cell.
+template <int Dim>
+void SmokeSolver<Dim>::apply_sources() {
+  for (const SmokeSource<Dim>& s : sources_) {
+    grid_.density(s.cell) = s.density;
+    grid_.temperature(s.cell) = s.temperature;
+    for (int a = 0; a < Dim; ++a) grid_.vel[a](s.cell) = s.velocity[a];
+  }
+}
+
+// Phase 2: semi-Lagrangian (or MacCormack) advection of every face component through the
+// old velocity; velocities are interpolated linearly, as in the framework.
+template <int Dim>
+void SmokeSolver<Dim>::advect_velocity() {
+  for (int a = 0; a < Dim; ++a) old_.vel[a].data = grid_.vel[a].data;
+  for (int a = 0; a < Dim; ++a) advect(old_, old_.vel[a], grid_.vel[a], p_.dt, p_.advection, Interpolation::Linear);
+}
+
+// Phase 3, eq. (4): f = −α ρ_smoke + β (T − T_amb), evaluated at the vertical face from the
+// two cells it separates (the framework samples the cell above the face, half a cell off),
+// and integrated with forward Euler: v += Δt f.
+template <int Dim>
+void SmokeSolver<Dim>::add_buoyancy() {
+  if (p_.alpha == 0 && p_.beta == 0) return;
+  constexpr int up = Dim - 1;
+  Field<Dim>& v = grid_.vel[up];
+  const std::ptrdiff_t s = grid_.density.stride(up);
+  const int rows_len = v.size[0];
+  maybe_parallel_for(v.count() / rows_len, v.count(), [&](std::ptrdiff_t r) {
+    IVec<Dim> f = v.coord(r * rows_len);
+    for (int i = 0; i < rows_len; ++i) {
+      f[0] = i;
+      if (f[up] == 0 || f[up] == grid_.n[up]) continue;
+      const std::ptrdiff_t hi = grid_.density.index(f), lo = hi - s;
+      const double rho = 0.5 * (grid_.density.data[lo] + grid_.density.data[hi]);
+      const double T = 0.5 * (grid_.temperature.data[lo] + grid_.temperature.data[hi]);
+      v.data[static_cast<std::size_t>(r * rows_len + i)] += p_.dt * (-p_.alpha * rho + p_.beta * (T - p_.ambient_temperature));
+    }
+  });
+}
+
+// Phase 4: no penetration (face velocity 0 on walls and solid faces), then the source faces.
+template <int Dim>
+void SmokeSolver<Dim>::enforce_walls() {
+  for (int a = 0; a < Dim; ++a) {
+    Field<Dim>& u = grid_.vel[a];
+    // the two wall layers f[a] = 0 and f[a] = n[a]: id = low + f[a]·s + outer·s·size[a]
+    const std::ptrdiff_t s = u.stride(a);
+    const std::ptrdiff_t outer = u.count() / (s * u.size[a]);
+    for (std::ptrdiff_t o = 0; o < outer; ++o)
+      for (std::ptrdiff_t in = 0; in < s; ++in) {
+        u.data[static_cast<std::size_t>(o * s * u.size[a] + in)] = 0.0;
+        u.data[static_cast<std::size_t>(o * s * u.size[a] + (u.size[a] - 1) * s + in)] = 0.0;
+      }
+    for (std::ptrdiff_t id : solid_faces_[a]) u.data[static_cast<std::size_t>(id)] = 0.0;
+  }
+  for (const SmokeSource<Dim>& src : sources_)
+    for (int a = 0; a < Dim; ++a) grid_.vel[a](src.cell) = src.velocity[a];
+}
+
+// Phase 5, eq. (9)-(16).
+template <int Dim>
+ProjectionStats SmokeSolver<Dim>::project() {
+  return projection_.project(grid_, p_.dt, p_.air_density);
+}
+
+// Bounding box of the cells that hold smoke (ρ ≠ 0, or T ≠ T_amb when β ≠ 0), grown by the
+// CFL distance of this step plus the 2-cell cubic stencil.
+template <int Dim>
+SampleBox<Dim> SmokeSolver<Dim>::smoke_box() const {
+  const Field<Dim>& d = grid_.density;
+  SampleBox<Dim> box{grid_.n, IVec<Dim>(-1)};
+  const bool temp = p_.beta != 0;
+  for (std::ptrdiff_t id = 0; id < d.count(); ++id) {
+    if (d.data[id] == 0 && (!temp || grid_.temperature.data[id] == p_.ambient_temperature)) continue;
+    const IVec<Dim> c = d.coord(id);
+    box.lo = min(box.lo, c);
+    box.hi = max(box.hi, c);
+  }
+  if (box.hi[0] < 0) return {IVec<Dim>(0), IVec<Dim>(0)};
+  const int margin = static_cast<int>(std::ceil(last_max_speed_ * p_.dt / grid_.h)) + 2;
+  for (int a = 0; a < Dim; ++a) {
+    box.lo[a] = std::max(0, box.lo[a] - margin);
+    box.hi[a] = std::min(grid_.n[a], box.hi[a] + margin + 1);
+  }
+  return box;
+}
+
+// Phase 6: density (and temperature when it matters) through the projected velocity, with
+// the framework's monotone cubic (or linear) interpolation.
+template <int Dim>
+void SmokeSolver<Dim>::advect_scalars() {
+  const SampleBox<Dim> box = p_.restrict_scalars ? smoke_box() : SampleBox<Dim>::all(grid_.density);
+  scalar_cells_ = 1;
+  for (int a = 0; a < Dim; ++a) scalar_cells_ *= std::max(0, box.hi[a] - box.lo[a]);
+  // Density and temperature share their departure points: one back-trace for both.
+  const bool temp = p_.beta != 0;
+  scratch_ = grid_.density;
+  if (temp) scratch_t_ = grid_.temperature;
+  const Field<Dim>* src[2] = {&grid_.density, &grid_.temperature};
+  Field<Dim>* dst[2] = {&scratch_, &scratch_t_};
+  advect_semi_lagrangian(grid_, src, dst, temp ? 2 : 1, p_.dt, p_.advection.backtrace, p_.scalar_interpolation, box);
+  grid_.density.data.swap(scratch_.data);
+  if (temp) grid_.temperature.data.swap(scratch_t_.data);
+  // Solid cells hold no smoke (departure points can fall next to them, never inside the
+  // flow's domain of dependence; the values there are not part of the fluid).
+  for (std::ptrdiff_t id : solid_cells_) {
+    grid_.density.data[static_cast<std::size_t>(id)] = 0.0;
+    grid_.temperature.data[static_cast<std::size_t>(id)] = p_.ambient_temperature;
+  }
+}
+
+template <int Dim>
+StepStats SmokeSolver<Dim>::step() {
+  using clock = std::chrono::steady_clock;
+  StepStats st;
+  st.step = step_;
+  auto timed = [&](int phase, auto&& f) {
+    const auto t0 = clock::now();
+    f();
+    seconds_[static_cast<std::size_t>(phase)] += std::chrono::duration<double>(clock::now() - t0).count();
+  };
+  timed(kSources, [&] { apply_sources(); });
+  timed(kAdvectVelocity, [&] { advect_velocity(); });
+  timed(kBuoyancy, [&] {
+    add_buoyancy();
+    last_max_speed_ = grid_.max_speed();
+    check("buoyancy");
+  });
+  timed(kWalls, [&] { enforce_walls(); });
+  timed(kProject, [&] {
+    st.projection = project();
+    last_max_speed_ = grid_.max_speed();
+    check("project");
+  });
+  timed(kAdvectScalars, [&] {
+    advect_scalars();
+    const double m = blocked_max(grid_.density.count(), [&](std::ptrdiff_t i) {
+      return std::isfinite(grid_.density.data[i]) ? 0.0 : 1.0;
+    }, 0.0);
+    if (m > 0) throw BlowUpError(step_, "advect_scalars", "non-finite smoke density");
+  });
+  ++step_;
+  return st;
+}
+
+template class SmokeSolver<2>;
+template class SmokeSolver<3>;
+
+}  // namespace lumiflow::euler

@@ -1,0 +1,108 @@
+// Grid smoke solver (seed report §3.1-3.2; Stam 1999, Fedkiw et al. 2001). One step is the
+// fixed sequence of named phases, in the order of the framework's reference solver
+// (framework-facts §2.4):
+//
+//   1. apply_sources     density, temperature and face velocity of the source cells (§2.4)
+//   2. advect_velocity   u* = u(x − Δt u), semi-Lagrangian (eq. (3) advection term, §3.1 "平流")
+//   3. add_buoyancy      v += Δt f, f = −α ρ_smoke + β (T − T_amb) on the vertical faces   eq. (4)
+//   4. enforce_walls     walls and solid faces 0 (no penetration), source faces prescribed
+//   5. project           (Δt/ρ)∇²p = ∇·u, u −= Δt/(ρΔx)∇p                          eq. (9)-(16)
+//   6. advect_scalars    density and temperature through the projected velocity    §3.1 "平流"
+//                        (solid cells are reset to no smoke and ambient temperature)
+//
+// Parameters (SmokeParams, defaults, units):
+//   dt                    0.01   time step (s)
+//   air_density           1.3    ρ in the projection (kg/m³ in the framework's units)
+//   ambient_temperature   0.0    T_amb
+//   alpha                 500    Boussinesq α (smoke weight)
+//   beta                  2500   Boussinesq β (thermal buoyancy)
+//   advection             {"scheme": "semi_lagrangian", "backtrace": "euler"} for velocity
+//   scalar_interpolation  "monotone_cubic" (the framework's) or "linear"
+//   restrict_scalars      true   advect density/temperature only inside the smoke's bounding
+//                                box grown by the CFL distance + the stencil (exact: outside it
+//                                every departure stencil reads ambient values)
+//   max_speed             1e4    a face speed above this (or NaN) is a blow-up
+//   projection            the ProjectionParams keys: solver ("mgpcg"), tolerance (1e-6),
+//                         max_iterations, omega, smoothing, compatible_rhs (true)
+// Skipped work: buoyancy when α = β = 0; temperature advection when β = 0; the solid-face
+// loop when the scene has no solids.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "euler/advection/advection.h"
+#include "euler/projection/projection.h"
+#include "euler/smoke/scene.h"
+
+namespace lumiflow::euler {
+
+struct SmokeParams {
+  double dt = 0.01;
+  double air_density = 1.3;
+  double ambient_temperature = 0.0;
+  double alpha = 500.0;
+  double beta = 2500.0;
+  AdvectionParams advection;
+  Interpolation scalar_interpolation = Interpolation::MonotoneCubic;
+  bool restrict_scalars = true;
+  double max_speed = 1e4;
+  ProjectionParams projection;
+
+  void read(ParamReader& r);  // reads the keys above (not finish(): callers add their own)
+};
+
+enum Phase { kSources, kAdvectVelocity, kBuoyancy, kWalls, kProject, kAdvectScalars, kPhaseCount };
+const char* phase_name(int phase);
+
+struct StepStats {
+  std::int64_t step = 0;
+  ProjectionStats projection;
+};
+
+template <int Dim>
+class SmokeSolver {
+ public:
+  SmokeSolver(const Scene<Dim>& scene, const SmokeParams& params);
+
+  StepStats step();
+
+  // The named phases, public so that tests can run them one by one.
+  void apply_sources();
+  void advect_velocity();
+  void add_buoyancy();
+  void enforce_walls();
+  ProjectionStats project();
+  void advect_scalars();
+
+  MacGrid<Dim>& grid() { return grid_; }
+  const MacGrid<Dim>& grid() const { return grid_; }
+  std::int64_t steps_done() const { return step_; }
+  // Accumulated wall-clock seconds per phase (timings, never metrics).
+  const std::array<double, kPhaseCount>& phase_seconds() const { return seconds_; }
+  // Cells advected by the last advect_scalars (restricted box), for the on/off measurements.
+  std::ptrdiff_t last_scalar_cells() const { return scalar_cells_; }
+
+ private:
+  void check(const char* phase) const;
+  SampleBox<Dim> smoke_box() const;
+
+  SmokeParams p_;
+  MacGrid<Dim> grid_;
+  MacGrid<Dim> old_;  // velocity copy for advection (reused storage)
+  Field<Dim> scratch_, scratch_t_;
+  Projection<Dim> projection_;
+  std::vector<SmokeSource<Dim>> sources_;
+  std::vector<std::ptrdiff_t> solid_faces_[Dim];  // interior faces touching solids
+  std::vector<std::ptrdiff_t> solid_cells_;
+  bool has_solids_ = false;
+  std::int64_t step_ = 0;
+  std::ptrdiff_t scalar_cells_ = 0;
+  double last_max_speed_ = 0.0;
+  std::array<double, kPhaseCount> seconds_{};
+};
+
+extern template class SmokeSolver<2>;
+extern template class SmokeSolver<3>;
+
+}  // namespace lumiflow::euler

@@ -1,0 +1,45 @@
+// One image of a scene with a chosen integrator: camera rays per pixel filter, the tile
+// loop, ray counters.
+//
+// Parameters (defaults), read by RenderSettings::read:
+//   integrator  "ray_cast" | "whitted" | "path" ("whitted")
+//   width, height  pixels (0: the scene camera's, NRenderer default 500×500)
+//   spp         samples per pixel (1)
+//   filter      "corner": NRenderer's shoot(j/W, i/H), no jitter (ray cast, Whitted)
+//               "box": uniform over the pixel, shoot((j+ξ)/W, (i+ξ)/H)
+//               "nrenderer": SimplePathTracing's jitter ξ ∈ [−1, 1]² around the corner
+//               default: "corner" for ray_cast/whitted, "box" for path (the seed path
+//               variant defaults to "nrenderer")
+//   whitted_variant "exact"|"seed", max_depth (whitted 50, path 4), min_weight 1e-4,
+//   path_variant "default"|"seed", sampler "cosine"|"uniform" (seed: uniform),
+//   nee (seed: false), mis (true), t_min, roulette, roulette_stop_p, roulette_q, roulette_min_depth,
+//   accel "auto"|"bvh"|"none", bvh_min_primitives 8
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "core/param_reader.h"
+#include "render/integrators/integrators.h"
+
+namespace lumiflow::render {
+
+enum class IntegratorKind { RayCast, Whitted, Path };
+enum class PixelFilter { Corner, Box, NRenderer };
+
+struct RenderSettings {
+  IntegratorKind integrator = IntegratorKind::Whitted;
+  int width = 0, height = 0;
+  int spp = 1;
+  PixelFilter filter = PixelFilter::Corner;
+  WhittedParams whitted;
+  PathParams path;
+  Accel accel = Accel::Auto;
+  int bvh_min_primitives = 8;
+
+  // Reads the keys above from `r` (does not call finish()).
+  void read(ParamReader& r);
+};
+
+RenderOutput render(const Scene& scene, const RenderSettings& s, std::uint64_t seed);
+
+}  // namespace lumiflow::render

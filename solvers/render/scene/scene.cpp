@@ -1,0 +1,161 @@
+#include "render/scene/scene.h"
+
+#include <stdexcept>
+
+namespace lumiflow::render {
+
+int Scene::add_material(Material m) {
+  materials.push_back(std::move(m));
+  return static_cast<int>(materials.size()) - 1;
+}
+
+int Scene::find_material(const std::string& name) const {
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+void Scene::add_sphere(const Sphere& s, int material) {
+  spheres.push_back(s);
+  primitives.push_back({ShapeKind::Sphere, static_cast<std::int32_t>(spheres.size() - 1), material});
+}
+void Scene::add_triangle(const Triangle& t, int material) {
+  triangles.push_back(t);
+  primitives.push_back({ShapeKind::Triangle, static_cast<std::int32_t>(triangles.size() - 1), material});
+}
+void Scene::add_parallelogram(const Parallelogram& p, int material) {
+  parallelograms.push_back(p);
+  primitives.push_back({ShapeKind::Parallelogram, static_cast<std::int32_t>(parallelograms.size() - 1), material});
+}
+
+void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
+  // Step 1: what the integrators will need.
+  features_ = {};
+  for (const Primitive& p : primitives) {
+    if (p.material < 0 || p.material >= static_cast<int>(materials.size()))
+      throw std::invalid_argument("primitive with an unknown material index");
+    const Material& m = materials[static_cast<std::size_t>(p.material)];
+    features_.dielectric |= m.kind == MaterialKind::Dielectric;
+    features_.specular |= m.is_specular();
+    features_.emissive |= max_component(m.emission) > 0.0;
+  }
+  // Step 2: a BVH only where it pays (a handful of primitives is faster in a loop).
+  use_bvh_ = accel == Accel::Bvh ||
+             (accel == Accel::Auto && static_cast<int>(primitives.size()) >= bvh_min_primitives);
+  if (use_bvh_) {
+    std::vector<Aabb> boxes;
+    boxes.reserve(primitives.size());
+    for (const Primitive& p : primitives) {
+      switch (p.kind) {
+        case ShapeKind::Sphere: boxes.push_back(spheres[static_cast<std::size_t>(p.index)].bounds()); break;
+        case ShapeKind::Triangle: boxes.push_back(triangles[static_cast<std::size_t>(p.index)].bounds()); break;
+        case ShapeKind::Parallelogram:
+          boxes.push_back(parallelograms[static_cast<std::size_t>(p.index)].bounds());
+          break;
+      }
+    }
+    bvh_.build(boxes, bvh);
+    // Store the primitives (and their shapes) in leaf order, so that a leaf's
+    // primitives are contiguous in memory; primitive ids change accordingly.
+    std::vector<Primitive> prims;
+    std::vector<Sphere> sph;
+    std::vector<Triangle> tri;
+    std::vector<Parallelogram> par;
+    for (int i : bvh_.order()) {
+      Primitive p = primitives[static_cast<std::size_t>(i)];
+      const auto k = static_cast<std::size_t>(p.index);
+      switch (p.kind) {
+        case ShapeKind::Sphere: p.index = static_cast<std::int32_t>(sph.size()); sph.push_back(spheres[k]); break;
+        case ShapeKind::Triangle: p.index = static_cast<std::int32_t>(tri.size()); tri.push_back(triangles[k]); break;
+        case ShapeKind::Parallelogram:
+          p.index = static_cast<std::int32_t>(par.size());
+          par.push_back(parallelograms[k]);
+          break;
+      }
+      prims.push_back(p);
+    }
+    primitives = std::move(prims);
+    spheres = std::move(sph);
+    triangles = std::move(tri);
+    parallelograms = std::move(par);
+    bvh_.set_identity_order();
+  } else {
+    bvh_ = Bvh{};
+  }
+}
+
+namespace {
+// The intersection of one primitive, inlined into the traversal loops (a call per
+// primitive cost a quarter of the time in bench/render sphere100k).
+[[gnu::always_inline]] inline double hit_t(const Scene& s, int prim, const Ray& r, double t_min, double t_max) {
+  const Primitive& p = s.primitives[static_cast<std::size_t>(prim)];
+  switch (p.kind) {
+    case ShapeKind::Triangle:
+      return intersect_triangle(s.triangles[static_cast<std::size_t>(p.index)], r, t_min, t_max);
+    case ShapeKind::Sphere: return intersect_sphere(s.spheres[static_cast<std::size_t>(p.index)], r, t_min, t_max);
+    case ShapeKind::Parallelogram:
+      return intersect_parallelogram(s.parallelograms[static_cast<std::size_t>(p.index)], r, t_min, t_max);
+  }
+  return -1.0;
+}
+}  // namespace
+
+double Scene::primitive_t(int prim, const Ray& r, double t_min, double t_max) const {
+  return hit_t(*this, prim, r, t_min, t_max);
+}
+
+void Scene::fill_hit(int prim, const Ray& r, double t, SurfaceHit& hit) const {
+  const Primitive& p = primitives[static_cast<std::size_t>(prim)];
+  hit.t = t;
+  hit.p = r.at(t);
+  hit.primitive = prim;
+  hit.material = p.material;
+  switch (p.kind) {
+    case ShapeKind::Sphere: {
+      const Sphere& s = spheres[static_cast<std::size_t>(p.index)];
+      hit.n = (hit.p - s.centre) / s.radius;
+      break;
+    }
+    case ShapeKind::Triangle: hit.n = triangles[static_cast<std::size_t>(p.index)].normal; break;
+    case ShapeKind::Parallelogram: hit.n = parallelograms[static_cast<std::size_t>(p.index)].normal; break;
+  }
+}
+
+bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit) const {
+  int best = -1;
+  double t_best = t_max;
+  if (use_bvh_) {
+    bvh_.closest(r, t_min, t_best, [&](int prim, double& tm) {
+      const double t = hit_t(*this, prim, r, t_min, tm);
+      if (t > t_min) { tm = t; best = prim; }
+    });
+  } else {
+    for (int i = 0; i < static_cast<int>(primitives.size()); ++i) {
+      const double t = hit_t(*this, i, r, t_min, t_best);
+      if (t > t_min) { t_best = t; best = i; }
+    }
+  }
+  if (best < 0) return false;
+  fill_hit(best, r, t_best, hit);
+  return true;
+}
+
+bool Scene::occluded(const Ray& r, double t_min, double t_max) const {
+  if (use_bvh_)
+    return bvh_.any(r, t_min, t_max, [&](int prim) { return hit_t(*this, prim, r, t_min, t_max) > t_min; });
+  for (int i = 0; i < static_cast<int>(primitives.size()); ++i)
+    if (hit_t(*this, i, r, t_min, t_max) > t_min) return true;
+  return false;
+}
+
+bool Scene::intersect_light(const Ray& r, double t_min, double t_max, double& t, int& light) const {
+  light = -1;
+  t = t_max;
+  for (int i = 0; i < static_cast<int>(area_lights.size()); ++i) {
+    const double ti = intersect_parallelogram(area_lights[static_cast<std::size_t>(i)].shape, r, t_min, t);
+    if (ti > t_min) { t = ti; light = i; }
+  }
+  return light >= 0;
+}
+
+}  // namespace lumiflow::render

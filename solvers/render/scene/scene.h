@@ -1,0 +1,87 @@
+// A renderable scene: camera, materials, primitives, lights, and the acceleration
+// structure chosen for its size.
+//
+// Parameters (defaults): accel "auto" — a BVH (SAH) when the scene has at least
+// bvh_min_primitives (8) primitives, otherwise a linear loop; "bvh" and "none" force one.
+// `features` records what the scene needs (any dielectric → refraction rays; any
+// specular/mirror → reflection recursion) so that integrators skip what is not needed.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/geometry/bvh.h"
+#include "render/geometry/shapes.h"
+#include "render/scene/camera.h"
+#include "render/scene/light.h"
+#include "render/scene/material.h"
+
+namespace lumiflow::render {
+
+enum class ShapeKind : std::uint8_t { Sphere, Triangle, Parallelogram };
+
+struct Primitive {
+  ShapeKind kind = ShapeKind::Sphere;
+  std::int32_t index = 0;     // into the array of its kind
+  std::int32_t material = 0;  // into Scene::materials
+};
+
+struct SurfaceHit {
+  double t = kInfinity;
+  Vec3 p;            // hit point
+  Vec3 n;            // unit normal as the scene defines it (not flipped toward the ray)
+  int primitive = -1;
+  int material = -1;
+};
+
+enum class Accel { Auto, Bvh, None };
+
+struct SceneFeatures {
+  bool dielectric = false;  // some material refracts
+  bool specular = false;    // some material reflects specularly (Phong, Blinn-Phong, conductor)
+  bool emissive = false;    // some surface emits
+};
+
+class Scene {
+ public:
+  CameraDesc camera;
+  std::vector<Material> materials;
+  std::vector<Sphere> spheres;
+  std::vector<Triangle> triangles;
+  std::vector<Parallelogram> parallelograms;
+  std::vector<Primitive> primitives;
+  std::vector<PointLight> point_lights;
+  std::vector<AreaLight> area_lights;
+  std::vector<DirectionalLight> directional_lights;
+  std::vector<std::string> warnings;  // e.g. the .scn comma quirk
+
+  int add_material(Material m);
+  int find_material(const std::string& name) const;  // −1 when absent
+  void add_sphere(const Sphere& s, int material);
+  void add_triangle(const Triangle& t, int material);
+  void add_parallelogram(const Parallelogram& p, int material);
+
+  // Must be called after the last primitive is added and before rendering. With a BVH the
+  // primitives are reordered into leaf order (primitive ids change).
+  void prepare(Accel accel = Accel::Auto, int bvh_min_primitives = 8, BvhBuildParams bvh = {});
+  bool uses_bvh() const { return use_bvh_; }
+  const Bvh& bvh() const { return bvh_; }
+  const SceneFeatures& features() const { return features_; }
+
+  // Closest surface hit in (t_min, t_max).
+  bool intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit) const;
+  // Any surface hit in (t_min, t_max) (shadow rays).
+  bool occluded(const Ray& r, double t_min, double t_max) const;
+  // Closest area-light hit (lights are not surfaces: they do not occlude, as in NRenderer).
+  bool intersect_light(const Ray& r, double t_min, double t_max, double& t, int& light) const;
+
+  double primitive_t(int prim, const Ray& r, double t_min, double t_max) const;
+
+ private:
+  Bvh bvh_;
+  bool use_bvh_ = false;
+  SceneFeatures features_;
+  void fill_hit(int prim, const Ray& r, double t, SurfaceHit& hit) const;
+};
+
+}  // namespace lumiflow::render

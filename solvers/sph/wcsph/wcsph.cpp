@@ -1,0 +1,404 @@
+#include "sph/wcsph/wcsph.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/blowup.h"
+#include "core/parallel.h"
+#include "sph/particles/particle_loops.h"
+#include "sph/scene/fluid_blocks.h"
+
+namespace lumiflow::sph {
+namespace {
+
+template <int Dim>
+Vec<Dim> to_vec(const std::vector<double>& v) {
+  if (static_cast<int>(v.size()) != Dim) throw std::invalid_argument("sph: vector of the wrong dimension");
+  Vec<Dim> out;
+  for (int a = 0; a < Dim; ++a) out[a] = v[static_cast<std::size_t>(a)];
+  return out;
+}
+
+// Accumulates the wall-clock time of a phase into its slot (timings are not results).
+class PhaseTimer {
+ public:
+  explicit PhaseTimer(double& slot) : slot_(slot), t0_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() { slot_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  double& slot_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace
+
+template <int Dim>
+double lattice_kernel_sum(const Kernel<Dim>& w, double spacing) {
+  const int n = static_cast<int>(std::ceil(w.h() / spacing)) + 1;
+  double sum = 0.0;
+  std::array<int, Dim> i{};
+  for (int a = 0; a < Dim; ++a) i[a] = -n;
+  while (true) {
+    double r2 = 0.0;
+    for (int a = 0; a < Dim; ++a) r2 += (i[a] * spacing) * (i[a] * spacing);
+    sum += w.value(std::sqrt(r2));
+    int a = 0;
+    while (a < Dim && ++i[a] > n) i[a++] = -n;
+    if (a == Dim) break;
+  }
+  return sum;
+}
+
+template <int Dim>
+Wcsph<Dim>::Wcsph(const WcsphParams& params, std::uint64_t seed) : p_(resolve_geometry(params)) {
+  std::vector<V> x, v;
+  for (const FluidBlock& b : p_.blocks) {
+    sample_block<Dim>(to_vec<Dim>(b.lo), to_vec<Dim>(b.hi), p_.spacing, p_.jitter, seed, x);
+    v.resize(x.size(), b.velocity.empty() ? V{} : to_vec<Dim>(b.velocity));
+  }
+  init(std::move(x), std::move(v));
+}
+
+template <int Dim>
+Wcsph<Dim>::Wcsph(const WcsphParams& params, std::vector<V> x, std::vector<V> v) : p_(resolve_geometry(params)) {
+  init(std::move(x), std::move(v));
+}
+
+template <int Dim>
+void Wcsph<Dim>::init(std::vector<V> x, std::vector<V> v) {
+  if (p_.dim != Dim) throw std::invalid_argument("sph: params.dim differs from the solver's dimension");
+  if (x.size() != v.size()) throw std::invalid_argument("sph: positions and velocities differ in count");
+  box_lo_ = to_vec<Dim>(p_.box_lo);
+  box_hi_ = to_vec<Dim>(p_.box_hi);
+  gravity_ = to_vec<Dim>(p_.gravity);
+  for (int a = 0; a < Dim; ++a)
+    if (std::abs(gravity_[a]) > std::abs(gravity_[up_axis_])) up_axis_ = a;
+
+  w_density_ = Kernel<Dim>(p_.density_kernel, p_.h, p_.kernel_constants);
+  w_pressure_ = Kernel<Dim>(p_.pressure_kernel, p_.h, p_.kernel_constants);
+  w_viscosity_ = Kernel<Dim>(p_.viscosity_kernel, p_.h, p_.kernel_constants);
+  eos_.rho0 = p_.rho0;
+  eos_.gamma = p_.gamma;
+  eos_.B = p_.pressure_b();
+  eos_.clamp_negative = p_.clamp_negative_pressure;
+
+  const std::size_t n = x.size();
+  fluid_.resize(n);
+  fluid_.x = std::move(x);
+  fluid_.v = std::move(v);
+  // Mass rule: the seed's m = ρ0 V (V = spacing^Dim, framework particleVolume), or the mass
+  // that gives exactly ρ0 on the interior of the regular lattice.
+  fluid_.mass = p_.mass_rule == MassRule::Volume ? p_.rho0 * std::pow(p_.spacing, Dim)
+                                                 : p_.rho0 / lattice_kernel_sum(w_density_, p_.spacing);
+  std::fill(fluid_.rho.begin(), fluid_.rho.end(), p_.rho0);
+
+  const int layers = p_.walls == WallModel::Particles
+                         ? (p_.boundary_layers > 0 ? p_.boundary_layers
+                                                   : static_cast<int>(std::ceil(p_.h / p_.spacing - 1e-9)))
+                         : 0;
+  margin_ = p_.h + layers * p_.spacing;
+  grid_lo_ = box_lo_ - V(margin_);
+  grid_hi_ = box_hi_ + V(margin_);
+  if (p_.walls == WallModel::Particles) {
+    boundary_ = sample_box_walls<Dim>(box_lo_, box_hi_, p_.spacing, layers);
+    boundary_grid_.build(boundary_.x.data(), boundary_.size(), grid_lo_, grid_hi_, p_.h);
+    if (p_.boundary_volume == BoundaryVolume::Akinci) compute_boundary_psi(boundary_, w_density_, p_.rho0, boundary_grid_);
+    else boundary_.psi.assign(boundary_.size(), p_.rho0 / lattice_kernel_sum(w_density_, p_.spacing));
+  }
+
+  // Runaway kinetic energy: more than kinetic_limit × (initial kinetic energy + the
+  // potential energy of a fall over the box height + ½ M c0², the energy scale of the EOS).
+  const double total_mass = fluid_.mass * static_cast<double>(n);
+  const double fall = length(gravity_) * (box_hi_[up_axis_] - box_lo_[up_axis_]);
+  const double c0 = eos_.sound_speed();
+  energy_limit_ = p_.kinetic_limit * (kinetic_energy() + total_mass * fall + 0.5 * total_mass * c0 * c0);
+  dt_ = p_.dt;
+}
+
+template <int Dim>
+void Wcsph<Dim>::step() {
+  find_neighbours();
+  compute_density();
+  compute_pressure();
+  compute_accelerations();
+  choose_time_step();
+  integrate();
+  check_blow_up();
+  enforce_walls();
+  check_left_domain();
+  time_ += dt_;
+  ++steps_;
+}
+
+template <int Dim>
+void Wcsph<Dim>::update_density() {
+  find_neighbours();
+  compute_density();
+  compute_pressure();
+}
+
+// Uniform grid of cell size h, rebuilt by counting sort; neighbour rows shared by density
+// and forces (seed §三(三)2 searched the blocks once per pass and copied the particles).
+template <int Dim>
+void Wcsph<Dim>::find_neighbours() {
+  PhaseTimer t(phase_seconds_[kNeighbours]);
+  const std::size_t n = fluid_.size();
+  // The grid spans the particles' bounding box (never more than the box plus the margin),
+  // so that a large container does not cost empty cells.
+  V lo = grid_hi_, hi = grid_lo_;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = min(lo, fluid_.x[i]);
+    hi = max(hi, fluid_.x[i]);
+  }
+  lo = max(lo, grid_lo_);
+  hi = min(hi, grid_hi_);
+  grid_.build(fluid_.x.data(), n, lo, hi, p_.h);
+  find_neighbors(grid_, fluid_.x.data(), n, p_.h, true, nbr_);
+  if (boundary_.size() > 0) find_neighbors(boundary_grid_, fluid_.x.data(), n, p_.h, false, boundary_nbr_);
+}
+
+// Eq. (17): ρ_i = Σ_j m W(x_i − x_j) with the density kernel (poly6, Eq. (18) in 2D, (23) in
+// 3D), the particle itself included; wall particles add Ψ_b W_ib (Akinci 2012 Eq. (5)).
+template <int Dim>
+void Wcsph<Dim>::compute_density() {
+  PhaseTimer t(phase_seconds_[kDensity]);
+  const double m = fluid_.mass, w0 = w_density_.value(0.0);
+  const bool walls = boundary_.size() > 0;
+  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    const V xi = fluid_.x[i];
+    double sum = w0;
+    for (std::uint32_t k = nbr_.begin(i); k < nbr_.end(i); ++k) sum += w_density_.value(length(xi - fluid_.x[nbr_.index[k]]));
+    double rho = m * sum;
+    if (walls)
+      for (std::uint32_t k = boundary_nbr_.begin(i); k < boundary_nbr_.end(i); ++k) {
+        const std::uint32_t b = boundary_nbr_.index[k];
+        rho += boundary_.psi[b] * w_density_.value(length(xi - boundary_.x[b]));
+      }
+    fluid_.rho[i] = rho;
+  });
+}
+
+// Eq. (19): p = B((ρ/ρ0)^γ − 1), and p/ρ² for Eq. (20).
+template <int Dim>
+void Wcsph<Dim>::compute_pressure() {
+  PhaseTimer t(phase_seconds_[kPressure]);
+  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    const double p = eos_.pressure(fluid_.rho[i]);
+    fluid_.p[i] = p;
+    fluid_.p_rho2[i] = p / (fluid_.rho[i] * fluid_.rho[i]);
+  });
+}
+
+// a_i = g − m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij           Eq. (20) / m, ∇W by (21), (24) or (26)
+//       + c Σ_j (v_j − v_i)/ρ_j ∇²W_ij                  Eq. (22) / m, ∇²W by (25) (2D: 40/(πh⁵))
+//       − Σ_b Ψ_b 2 p_i/ρ_i² ∇W_ib                       wall particles (Akinci 2012, mirrored)
+//       − damping v_i                                    settling drag (off by default)
+// with c = μ (seed form) or μ m/ρ_i (Müller 2003 Eq. (14)). Each particle gathers over its
+// own row, so the loop writes only a_i (no races, same bits for any thread count); the
+// pairwise terms are exactly antisymmetric, so momentum is conserved to round-off.
+template <int Dim>
+void Wcsph<Dim>::compute_accelerations() {
+  PhaseTimer t(phase_seconds_[kAccelerations]);
+  const double m = fluid_.mass;
+  const bool viscous = p_.viscosity > 0.0;  // skip the ∇²W pass when μ = 0
+  const bool walls = boundary_.size() > 0;
+  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    const V xi = fluid_.x[i], vi = fluid_.v[i];
+    const double pi = fluid_.p_rho2[i];
+    V ap{}, av{};
+    for (std::uint32_t k = nbr_.begin(i); k < nbr_.end(i); ++k) {
+      const std::uint32_t j = nbr_.index[k];
+      const V rij = xi - fluid_.x[j];
+      const double r = length(rij);
+      ap -= w_pressure_.gradient(rij, r) * (pi + fluid_.p_rho2[j]);
+      if (viscous) av += (fluid_.v[j] - vi) * (w_viscosity_.laplacian(r) / fluid_.rho[j]);
+    }
+    V a = gravity_ + ap * m;
+    if (p_.damping > 0) a -= vi * p_.damping;
+    if (viscous) a += av * (p_.viscosity_form == ViscosityForm::Seed ? p_.viscosity : p_.viscosity * m / fluid_.rho[i]);
+    if (walls) {
+      V ab{};
+      for (std::uint32_t k = boundary_nbr_.begin(i); k < boundary_nbr_.end(i); ++k) {
+        const std::uint32_t b = boundary_nbr_.index[k];
+        const V rib = xi - boundary_.x[b];
+        ab -= w_pressure_.gradient(rib, length(rib)) * (boundary_.psi[b] * 2.0 * pi);
+      }
+      a += ab;
+    }
+    fluid_.a[i] = a;
+  });
+}
+
+// Fixed dt (seed: 0.0016 in 2D, 0.002 in 3D) or the CFL bound dt ≤ λ h / (c0 + v_max)
+// (Monaghan 1992; Becker & Teschner 2007 Eq. (8)), never above the given dt.
+template <int Dim>
+void Wcsph<Dim>::choose_time_step() {
+  dt_ = p_.dt;
+  if (p_.time_step == TimeStepRule::Fixed) return;
+  const double v2 = particle_max<double>(
+      static_cast<std::ptrdiff_t>(fluid_.size()),
+      [&](std::ptrdiff_t i) { return length_squared(fluid_.v[static_cast<std::size_t>(i)]); }, 0.0);
+  dt_ = std::min(p_.dt, p_.cfl * p_.h / (eos_.sound_speed() + std::sqrt(v2)));
+}
+
+// Symplectic Euler (seed §三(三)7): v ← v + dt a, then x ← x + dt v with the new velocity;
+// the framework's per-component velocity clamp when max_velocity > 0.
+template <int Dim>
+void Wcsph<Dim>::integrate() {
+  PhaseTimer t(phase_seconds_[kIntegrate]);
+  const double dt = dt_, vmax = p_.max_velocity;
+  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    V v = fluid_.v[i] + fluid_.a[i] * dt;
+    if (vmax > 0)
+      for (int a = 0; a < Dim; ++a) v[a] = std::clamp(v[a], -vmax, vmax);
+    fluid_.v[i] = v;
+    fluid_.x[i] += v * dt;
+  });
+}
+
+// Walls of the box:
+//  clamp      seed §三(三)7: a particle past a wall is put back at the wall + eps, and its
+//             normal velocity becomes −restitution × itself (seed: 0; §三(六): −0.7).
+//  framework  framework-facts §2.3: within h of a wall the normal velocity is turned inward
+//             and the whole velocity scaled by `attenuation`; the position is clamped to
+//             [lo + h + eps, hi − h − eps].
+//  particles  the wall particles act through the density and pressure passes; the clamp
+//             (restitution 0) stays as a guard, because a free-surface particle has p = 0
+//             and feels no wall force: without it such a particle can enter the wall layers,
+//             get compressed there and be thrown out. wall_clamps() counts its uses.
+template <int Dim>
+void Wcsph<Dim>::enforce_walls() {
+  PhaseTimer t(phase_seconds_[kWalls]);
+  const double eps = p_.wall_eps, h = p_.h, att = p_.attenuation;
+  const double e = p_.walls == WallModel::Particles ? 0.0 : p_.restitution;
+  const bool framework = p_.walls == WallModel::Framework;
+  clamped_.assign(fluid_.size(), 0);
+  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    V& x = fluid_.x[i];
+    V& v = fluid_.v[i];
+    if (framework) {
+      bool near = false;
+      for (int a = 0; a < Dim; ++a) {
+        if (x[a] < box_lo_[a] + h) { v[a] = std::abs(v[a]); near = true; }
+        if (x[a] > box_hi_[a] - h) { v[a] = -std::abs(v[a]); near = true; }
+      }
+      if (near) v *= att;
+      for (int a = 0; a < Dim; ++a) x[a] = std::clamp(x[a], box_lo_[a] + h + eps, box_hi_[a] - h - eps);
+      return;
+    }
+    for (int a = 0; a < Dim; ++a) {
+      if (x[a] <= box_lo_[a]) { x[a] = box_lo_[a] + eps; if (v[a] < 0) v[a] = -e * v[a]; clamped_[i] = 1; }
+      if (x[a] >= box_hi_[a]) { x[a] = box_hi_[a] - eps; if (v[a] > 0) v[a] = -e * v[a]; clamped_[i] = 1; }
+    }
+  });
+  for (std::uint8_t c : clamped_) wall_clamps_ += c;
+}
+
+// A blow-up stops the run with the step, the phase and the cause (never half-written
+// results). The energy is checked before the walls act, because a clamp wall would hide an
+// explosion by stopping the particles it throws out (the seed's "particles fly out").
+template <int Dim>
+void Wcsph<Dim>::check_blow_up() {
+  PhaseTimer t(phase_seconds_[kChecks]);
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(fluid_.size());
+  const int bad = particle_max<int>(n, [&](std::ptrdiff_t ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    return !all_finite(fluid_.x[i]) || !all_finite(fluid_.v[i]) || !std::isfinite(fluid_.rho[i]) ? 1 : 0;
+  }, 0);
+  if (bad) throw BlowUpError(steps_, "integrate", "non-finite position, velocity or density");
+  const double ke = kinetic_energy();
+  if (!(ke <= energy_limit_))
+    throw BlowUpError(steps_, "accelerations", "runaway kinetic energy " + std::to_string(ke) + " J > limit " +
+                                                   std::to_string(energy_limit_) + " J");
+}
+
+template <int Dim>
+void Wcsph<Dim>::check_left_domain() {
+  PhaseTimer t(phase_seconds_[kChecks]);
+  const int out = particle_max<int>(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
+    const V& x = fluid_.x[static_cast<std::size_t>(ii)];
+    for (int a = 0; a < Dim; ++a)
+      if (x[a] < box_lo_[a] - margin_ || x[a] > box_hi_[a] + margin_) return 1;
+    return 0;
+  }, 0);
+  if (out) {
+    // Name the first particle out (serial, only once the run is already lost).
+    std::string where;
+    for (std::size_t i = 0; i < fluid_.size() && where.empty(); ++i)
+      for (int a = 0; a < Dim; ++a)
+        if (fluid_.x[i][a] < box_lo_[a] - margin_ || fluid_.x[i][a] > box_hi_[a] + margin_) {
+          where = " (particle " + std::to_string(i) + ", axis " + std::to_string(a) + " at " +
+                  std::to_string(fluid_.x[i][a]) + " m, speed " + std::to_string(length(fluid_.v[i])) + " m/s)";
+          break;
+        }
+    throw BlowUpError(steps_, "walls", "particles left the domain" + where);
+  }
+}
+
+template <int Dim>
+double Wcsph<Dim>::kinetic_energy() const {
+  const double half_m = 0.5 * fluid_.mass;
+  return particle_sum<double>(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t i) {
+    return half_m * length_squared(fluid_.v[static_cast<std::size_t>(i)]);
+  });
+}
+
+template <int Dim>
+typename Wcsph<Dim>::V Wcsph<Dim>::momentum() const {
+  const double m = fluid_.mass;
+  return particle_sum<V>(static_cast<std::ptrdiff_t>(fluid_.size()),
+                              [&](std::ptrdiff_t i) { return fluid_.v[static_cast<std::size_t>(i)] * m; });
+}
+
+template <int Dim>
+double Wcsph<Dim>::mean_density_error() const {
+  const double n = static_cast<double>(fluid_.size());
+  return particle_sum<double>(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t i) {
+           return std::abs(fluid_.rho[static_cast<std::size_t>(i)] / p_.rho0 - 1.0);
+         }) / n;
+}
+
+template <int Dim>
+double Wcsph<Dim>::max_density_ratio() const {
+  return particle_max<double>(static_cast<std::ptrdiff_t>(fluid_.size()),
+                              [&](std::ptrdiff_t i) { return fluid_.rho[static_cast<std::size_t>(i)] / p_.rho0; },
+                              -std::numeric_limits<double>::infinity());
+}
+
+template <int Dim>
+double Wcsph<Dim>::min_pair_distance() const {
+  const double neg = particle_max<double>(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    double m = -p_.h;
+    for (std::uint32_t k = nbr_.begin(i); k < nbr_.end(i); ++k)
+      m = std::max(m, -length(fluid_.x[i] - fluid_.x[nbr_.index[k]]));
+    return m;
+  }, -p_.h);
+  return -neg;
+}
+
+template <int Dim>
+double Wcsph<Dim>::max_height() const {
+  const int ax = up_axis_;
+  const double s = gravity_[ax] <= 0 ? 1.0 : -1.0;  // "up" is against gravity
+  return s * particle_max<double>(static_cast<std::ptrdiff_t>(fluid_.size()),
+                                  [&](std::ptrdiff_t i) { return s * fluid_.x[static_cast<std::size_t>(i)][ax]; },
+                                  -std::numeric_limits<double>::infinity());
+}
+
+template double lattice_kernel_sum<2>(const Kernel<2>&, double);
+template double lattice_kernel_sum<3>(const Kernel<3>&, double);
+template class Wcsph<2>;
+template class Wcsph<3>;
+
+}  // namespace lumiflow::sph

@@ -1,0 +1,122 @@
+// Parameters of the weakly compressible SPH solver (WCSPH, Becker & Teschner 2007) and its
+// scene, with defaults = the seed's 2D block (framework-facts §2.1–2.2). SI units; lengths
+// in m, the mass unit is kg per m^Dim (2D masses are per metre of depth).
+//
+// Scene
+//   dim            2        2 or 3
+//   box_lo/box_hi  ±2.02    container corners (seed 2D: lowerBound/upperBound)
+//   blocks         [{lo: [-0.8,-0.8], hi: [0.8,0.8], velocity: [0,0]}]  fluid blocks; each is
+//                  filled with floor(size/spacing) particles per axis at cell centres
+//   dam_a          0        > 0: dam break, overrides box and blocks: a column a × 2a (× depth)
+//   tank_length    0        dam break tank length (≥ 6 dam_a), height tank_height, depth tank_depth (3D)
+//   tank_height, tank_depth
+//   spacing        0.02     particle spacing (seed particleSpace; not scaled with the box)
+//   jitter         0        random offset per particle, fraction of the spacing (seed: 1)
+// Physics
+//   h              0.04     kernel support radius (seed supportRadius)
+//   rho0 1000, gamma 7      Tait EOS, seed Eq. (19)
+//   pressure_scale "stiffness"  B = stiffness (seed) | "sound_speed": B = rho0 c0²/γ
+//   stiffness      70       Pa;  sound_speed (c0) 0 m/s
+//   clamp_negative_pressure true (seed)
+//   density_kernel "poly6", pressure_kernel "spiky", viscosity_kernel "viscosity"
+//   kernel_constants "exact" | "seed" | "seed3d" (see kernels/kernel.h)
+//   viscosity      0.03     μ of seed Eq. (22)
+//   viscosity_form "seed"   a_i = μ Σ_j (v_j − v_i)/ρ_j ∇²W (Eq. (22) divided by m) |
+//                  "muller": a_i = μ/ρ_i Σ_j m (v_j − v_i)/ρ_j ∇²W (Müller 2003 Eq. (14),
+//                  μ in Pa·s; pairwise antisymmetric, conserves momentum)
+//   gravity        [0, -9.8]  m/s²
+//   mass_rule      "volume" m = ρ0 spacing^Dim (seed) | "lattice" m = ρ0 / Σ_j W over the
+//                  regular lattice (rest density exact in the interior)
+// Time stepping
+//   dt             0.0016   s (seed 2D; 3D 0.002)
+//   time_step      "fixed" | "cfl": dt = min(dt, cfl h / (c0 + v_max)) each step
+//   cfl            0.4
+//   max_velocity   0        per-component velocity clamp (framework: 10), 0 = off
+//   damping        0        linear drag a −= damping v, 1/s: only to settle an initial state
+//                           (hydrostatic tests); the acoustic mode of a column is barely
+//                           damped by the viscosity term (rate ν k²)
+// Walls
+//   walls          "clamp"  seed: position clamped to the box, normal velocity × −restitution |
+//                  "framework": framework-facts §2.3 | "particles": Akinci et al. 2012
+//   restitution    0        seed clamp: 0 (v_n = 0) or 0.7 (v_n → −0.7 v_n)
+//   attenuation    0.7      framework: velocity attenuation; wall_eps 1e-5 m
+//   boundary_layers 0       particles: layers of wall particles (0: ceil(h / spacing))
+//   boundary_volume "lattice"  Ψ_b = ρ0 / Σ W over the full regular lattice (the wall particles
+//                  sit on the fluid's lattice, so a fluid particle at a wall sees a complete
+//                  neighbourhood) | "akinci": Ψ_b = ρ0 / Σ_k W_bk over wall particles only
+//                  (Akinci 2012 Eq. (4)–(5); meant for a single-layer surface sampling, it
+//                  over-weights the inner layer of a thick wall: +5.8 % density at the floor)
+// Blow-up
+//   kinetic_limit  100      kinetic energy may not exceed this factor × (initial kinetic +
+//                           the potential energy of the box height)
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/param_reader.h"
+#include "sph/kernels/kernel.h"
+
+namespace lumiflow::sph {
+
+enum class PressureScale { Stiffness, SoundSpeed };
+enum class ViscosityForm { Seed, Muller };
+enum class MassRule { Volume, Lattice };
+enum class TimeStepRule { Fixed, Cfl };
+enum class WallModel { Clamp, Framework, Particles };
+enum class BoundaryVolume { Lattice, Akinci };
+
+struct FluidBlock {
+  std::vector<double> lo, hi, velocity;
+};
+
+struct WcsphParams {
+  int dim = 2;
+  std::vector<double> box_lo{-2.02, -2.02}, box_hi{2.02, 2.02};
+  std::vector<FluidBlock> blocks{{{-0.8, -0.8}, {0.8, 0.8}, {0.0, 0.0}}};
+  double dam_a = 0.0, tank_length = 0.0, tank_height = 0.0, tank_depth = 0.0;
+  double spacing = 0.02;
+  double jitter = 0.0;
+
+  double h = 0.04;
+  double rho0 = 1000.0, gamma = 7.0;
+  PressureScale pressure_scale = PressureScale::Stiffness;
+  double stiffness = 70.0, sound_speed = 0.0;
+  bool clamp_negative_pressure = true;
+  KernelKind density_kernel = KernelKind::Poly6;
+  KernelKind pressure_kernel = KernelKind::Spiky;
+  KernelKind viscosity_kernel = KernelKind::Viscosity;
+  KernelConstants kernel_constants = KernelConstants::Exact;
+  double viscosity = 0.03;
+  ViscosityForm viscosity_form = ViscosityForm::Seed;
+  std::vector<double> gravity{0.0, -9.8};
+  MassRule mass_rule = MassRule::Volume;
+
+  double dt = 0.0016;
+  TimeStepRule time_step = TimeStepRule::Fixed;
+  double cfl = 0.4;
+  double max_velocity = 0.0;
+  double damping = 0.0;
+
+  WallModel walls = WallModel::Clamp;
+  double restitution = 0.0;
+  double attenuation = 0.7;
+  double wall_eps = 1e-5;
+  int boundary_layers = 0;
+  BoundaryVolume boundary_volume = BoundaryVolume::Lattice;
+
+  double kinetic_limit = 100.0;
+
+  // Reads the keys present (absent keys keep their values): called for the scene file and
+  // then for the experiment's overrides. Does not call finish().
+  void read_fields(ParamReader& r);
+  // Checks the combination (vector lengths, positive sizes, fluid inside the box), throwing
+  // ParamError with the key's pointer in `r`.
+  void validate(const ParamReader& r) const;
+  // B of Eq. (19).
+  double pressure_b() const;
+};
+
+// The dam-break box and column, when dam_a > 0 (otherwise the params unchanged).
+WcsphParams resolve_geometry(const WcsphParams& p);
+
+}  // namespace lumiflow::sph

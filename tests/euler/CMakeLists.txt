@@ -1,0 +1,9 @@
+# Euler (grid smoke) suites: unit = grid pieces; physics = analytic oracles of the Poisson
+# solvers, the projection, advection and the full smoke step.
+lumiflow_add_test_suite(lumiflow_euler_unit_tests unit
+  grid_test.cpp)
+lumiflow_add_test_suite(lumiflow_euler_physics_tests physics
+  poisson_test.cpp
+  projection_test.cpp
+  advection_test.cpp
+  smoke_test.cpp)

@@ -1,0 +1,91 @@
+// MAC grid oracles: divergence (seed eq. (8)) exact for linear fields and second order for
+// smooth ones; interpolation exact for linear fields; grid bookkeeping.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "euler/grid/mac_grid.h"
+
+namespace lumiflow::euler {
+namespace {
+
+template <int Dim, class F>
+void fill_faces(MacGrid<Dim>& g, F&& f) {
+  for (int a = 0; a < Dim; ++a)
+    for (std::ptrdiff_t id = 0; id < g.vel[a].count(); ++id)
+      g.vel[a].data[static_cast<std::size_t>(id)] = f(a, g.face_center(a, g.vel[a].coord(id)));
+}
+
+TEST(MacGrid, DivergenceExactForLinearField2D) {
+  MacGrid<2> g({7, 5}, 0.3);
+  // u = (2x - y + 1, 3x + 0.5y): ∇·u = 2.5
+  fill_faces(g, [](int a, const RVec<2>& x) { return a == 0 ? 2 * x[0] - x[1] + 1 : 3 * x[0] + 0.5 * x[1]; });
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 7; ++i) EXPECT_NEAR(g.divergence(IVec<2>{i, j}), 2.5, 1e-12);
+}
+
+TEST(MacGrid, DivergenceExactForLinearField3D) {
+  MacGrid<3> g({4, 5, 6}, 0.25);
+  fill_faces(g, [](int a, const RVec<3>& x) { return (a + 1.0) * x[a] + x[(a + 1) % 3]; });  // ∇·u = 1+2+3
+  for (std::ptrdiff_t c = 0; c < g.cell_count(); ++c) EXPECT_NEAR(g.divergence(c), 6.0, 1e-12);
+}
+
+// Smooth field u = (sin x cos y, sin y cos x)/..., ∇·u = 2 cos x cos y: error O(h²).
+double divergence_error(int n) {
+  const double L = 2.0, h = L / n;
+  MacGrid<2> g({n, n}, h);
+  fill_faces(g, [](int a, const RVec<2>& x) {
+    return a == 0 ? std::sin(x[0]) * std::cos(x[1]) : std::sin(x[1]) * std::cos(x[0]);
+  });
+  double e = 0;
+  for (std::ptrdiff_t c = 0; c < g.cell_count(); ++c) {
+    const RVec<2> x = g.cell_center(g.density.coord(c));
+    e = std::max(e, std::abs(g.divergence(c) - 2 * std::cos(x[0]) * std::cos(x[1])));
+  }
+  return e;
+}
+
+TEST(MacGrid, DivergenceSecondOrderForSmoothField) {
+  const double e1 = divergence_error(16), e2 = divergence_error(32), e3 = divergence_error(64);
+  EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.1);
+  EXPECT_NEAR(std::log2(e2 / e3), 2.0, 0.1);
+}
+
+TEST(Interpolation, LinearAndCubicExactForLinearFieldInside) {
+  MacGrid<3> g({6, 7, 8}, 0.5);
+  auto f = [](const RVec<3>& x) { return 1.0 + 2 * x[0] - 0.5 * x[1] + 0.25 * x[2]; };
+  for (std::ptrdiff_t c = 0; c < g.cell_count(); ++c) g.density.data[static_cast<std::size_t>(c)] = f(g.cell_center(g.density.coord(c)));
+  for (double s : {0.3, 0.77, 0.95}) {
+    const RVec<3> x{1.0 + s, 1.2 + s, 1.4 + s};
+    EXPECT_NEAR(sample_linear(g.density, x, 2.0), f(x), 1e-12);
+    EXPECT_NEAR(sample_cubic(g.density, x, 2.0), f(x), 1e-12);
+  }
+}
+
+TEST(Interpolation, CubicIsMonotoneOnMonotoneData) {
+  // Sign-clamped Hermite tangents: no overshoot for a step.
+  for (double t = 0; t <= 1.0; t += 0.05) {
+    const double v = monotone_cubic_1d(0, 0, 1, 1, t);
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+  EXPECT_DOUBLE_EQ(monotone_cubic_1d(3, 5, 5, 7, 0.4), 5.0);  // flat interval stays flat
+}
+
+TEST(MacGrid, BoundaryFacesAndWalls) {
+  MacGrid<2> g({4, 4}, 1.0);
+  g.solid[static_cast<std::size_t>(g.cell_index({1, 1}))] = 1;
+  EXPECT_TRUE(g.boundary_face(0, {0, 2}));
+  EXPECT_TRUE(g.boundary_face(0, {4, 2}));
+  EXPECT_TRUE(g.boundary_face(0, {1, 1}));
+  EXPECT_TRUE(g.boundary_face(0, {2, 1}));
+  EXPECT_TRUE(g.boundary_face(1, {1, 2}));
+  EXPECT_FALSE(g.boundary_face(0, {2, 2}));
+  EXPECT_TRUE(g.solid_cell({-1, 0}));
+  EXPECT_TRUE(g.has_solids());
+  EXPECT_THROW(MacGrid<2>({0, 4}, 1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lumiflow::euler

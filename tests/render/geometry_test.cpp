@@ -1,0 +1,139 @@
+// Closed-form intersection oracles and BVH = brute force.
+#include <gtest/gtest.h>
+
+#include "core/rng.h"
+#include "render/geometry/bvh.h"
+#include "render/geometry/shapes.h"
+#include "render/scene/scene.h"
+
+namespace lumiflow::render {
+namespace {
+
+TEST(Sphere, OutsideInsideTangentBehind) {
+  const Sphere s{{0.0, 0.0, 0.0}, 1.0};
+  EXPECT_DOUBLE_EQ(intersect_sphere(s, {{0, 0, -5}, {0, 0, 1}}, 0.0, kInfinity), 4.0);   // outside: near root
+  EXPECT_DOUBLE_EQ(intersect_sphere(s, {{0, 0, 0}, {0, 0, 1}}, 0.0, kInfinity), 1.0);    // inside: far root
+  EXPECT_DOUBLE_EQ(intersect_sphere(s, {{-5, 1, 0}, {1, 0, 0}}, 0.0, kInfinity), 5.0);   // tangent
+  EXPECT_LT(intersect_sphere(s, {{0, 0, 5}, {0, 0, 1}}, 0.0, kInfinity), 0.0);           // behind
+  EXPECT_LT(intersect_sphere(s, {{-5, 1.0001, 0}, {1, 0, 0}}, 0.0, kInfinity), 0.0);     // just misses
+  EXPECT_LT(intersect_sphere(s, {{0, 0, -5}, {0, 0, 1}}, 0.0, 3.9), 0.0);                // beyond t_max
+  // Off-axis: o = (0.6, 0, −5) → t = 5 − √(1 − 0.36) = 4.2.
+  EXPECT_NEAR(intersect_sphere(s, {{0.6, 0, -5}, {0, 0, 1}}, 0.0, kInfinity), 4.2, 1e-14);
+  // An unnormalised direction scales t.
+  EXPECT_DOUBLE_EQ(intersect_sphere(s, {{0, 0, -5}, {0, 0, 2}}, 0.0, kInfinity), 2.0);
+}
+
+TEST(Triangle, InsideOutsideBothSidesParallel) {
+  const Triangle t = Triangle::from_vertices({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+  EXPECT_NEAR(length(t.normal - Vec3{0, 0, 1}), 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(intersect_triangle(t, {{0.25, 0.25, -1}, {0, 0, 1}}, 0.0, kInfinity), 1.0);
+  EXPECT_DOUBLE_EQ(intersect_triangle(t, {{0.25, 0.25, 2}, {0, 0, -1}}, 0.0, kInfinity), 2.0);  // two-sided
+  EXPECT_LT(intersect_triangle(t, {{0.75, 0.75, -1}, {0, 0, 1}}, 0.0, kInfinity), 0.0);         // outside
+  EXPECT_LT(intersect_triangle(t, {{0.25, 0.25, -1}, {0, 0, -1}}, 0.0, kInfinity), 0.0);        // behind
+  EXPECT_LT(intersect_triangle(t, {{0.25, 0.25, -1}, {1, 0, 0}}, 0.0, kInfinity), 0.0);         // parallel
+  // Oblique: from (0, 0, −1) towards (0.2, 0.3, 0) → t = 1 along the unnormalised direction.
+  EXPECT_NEAR(intersect_triangle(t, {{0, 0, -1}, {0.2, 0.3, 1}}, 0.0, kInfinity), 1.0, 1e-15);
+}
+
+TEST(Parallelogram, InsideOutsideBothSides) {
+  const Parallelogram p = Parallelogram::make({0, 0, 0}, {2, 0, 0}, {0, 3, 0}, {0, 0, -1});
+  EXPECT_NEAR(length(p.normal - Vec3{0, 0, -1}), 0.0, 1e-15);  // the scene's normal is kept
+  EXPECT_DOUBLE_EQ(p.area(), 6.0);
+  EXPECT_DOUBLE_EQ(intersect_parallelogram(p, {{1.9, 2.9, -2}, {0, 0, 1}}, 0.0, kInfinity), 2.0);
+  EXPECT_DOUBLE_EQ(intersect_parallelogram(p, {{1.0, 1.0, 3}, {0, 0, -1}}, 0.0, kInfinity), 3.0);
+  EXPECT_LT(intersect_parallelogram(p, {{2.1, 1, -2}, {0, 0, 1}}, 0.0, kInfinity), 0.0);
+  EXPECT_LT(intersect_parallelogram(p, {{1, -0.1, -2}, {0, 0, 1}}, 0.0, kInfinity), 0.0);
+  EXPECT_LT(intersect_parallelogram(p, {{1, 1, -2}, {0, 0, -1}}, 0.0, kInfinity), 0.0);  // behind
+  // A sheared parallelogram: corner + a u + b v with u = (1,0,0), v = (1,1,0).
+  const Parallelogram s = Parallelogram::make({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 1});
+  EXPECT_GT(intersect_parallelogram(s, {{1.9, 0.95, 1}, {0, 0, -1}}, 0.0, kInfinity), 0.0);
+  EXPECT_LT(intersect_parallelogram(s, {{0.1, 0.9, 1}, {0, 0, -1}}, 0.0, kInfinity), 0.0);
+}
+
+Vec3 rnd(Rng& r, double a, double b) { return {r.uniform(a, b), r.uniform(a, b), r.uniform(a, b)}; }
+
+TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
+  Rng rng(5);
+  Scene brute, fast;
+  for (Scene* s : {&brute, &fast}) s->add_material(Material{});
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 c = rnd(rng, -10, 10);
+    if (i % 10 == 0) {
+      const Sphere sp{c, rng.uniform(0.05, 0.5)};
+      brute.add_sphere(sp, 0);
+      fast.add_sphere(sp, 0);
+    } else if (i % 10 == 1) {
+      const auto pg = Parallelogram::make(c, rnd(rng, -1, 1), rnd(rng, -1, 1), {0, 0, 1});
+      brute.add_parallelogram(pg, 0);
+      fast.add_parallelogram(pg, 0);
+    } else {
+      const auto t = Triangle::from_vertices(c, c + rnd(rng, -0.7, 0.7), c + rnd(rng, -0.7, 0.7));
+      brute.add_triangle(t, 0);
+      fast.add_triangle(t, 0);
+    }
+  }
+  brute.prepare(Accel::None);
+  fast.prepare(Accel::Bvh);
+  ASSERT_FALSE(brute.uses_bvh());
+  ASSERT_TRUE(fast.uses_bvh());
+  int hits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Ray r{rnd(rng, -12, 12), normalize(rnd(rng, -1, 1))};
+    SurfaceHit a, b;
+    const bool ha = brute.intersect(r, 1e-9, kInfinity, a), hb = fast.intersect(r, 1e-9, kInfinity, b);
+    ASSERT_EQ(ha, hb) << i;
+    if (ha) {
+      ++hits;
+      ASSERT_EQ(a.t, b.t) << i;  // the same primitive functions give the same bits
+    }
+    const double tmax = rng.uniform(0.0, 8.0);
+    ASSERT_EQ(brute.occluded(r, 1e-9, tmax), fast.occluded(r, 1e-9, tmax)) << i;
+  }
+  EXPECT_GT(hits, 5000);
+}
+
+TEST(Bvh, AutoBuildsOnlyWhenItPays) {
+  Scene one;
+  one.add_material(Material{});
+  one.add_sphere({{0, 0, 0}, 1.0}, 0);
+  one.prepare();
+  EXPECT_FALSE(one.uses_bvh());  // one object: no acceleration structure
+  Scene many = one;
+  for (int i = 0; i < 10; ++i) many.add_sphere({{3.0 * i, 0, 0}, 1.0}, 0);
+  many.prepare();
+  EXPECT_TRUE(many.uses_bvh());
+  SurfaceHit h;
+  ASSERT_TRUE(many.intersect({{-5, 0, 0}, {1, 0, 0}}, 0.0, kInfinity, h));
+  EXPECT_DOUBLE_EQ(h.t, 4.0);
+  EXPECT_NEAR(length(h.n - Vec3{-1, 0, 0}), 0.0, 1e-15);
+}
+
+TEST(Bvh, SahTreeIsValid) {
+  Rng rng(9);
+  std::vector<Aabb> boxes(1000);
+  for (auto& b : boxes) {
+    const Vec3 c = rnd(rng, 0, 100);
+    b.expand(c);
+    b.expand(c + rnd(rng, 0, 2));
+  }
+  Bvh bvh;
+  bvh.build(boxes);
+  // Every primitive appears once, and every leaf's box contains its primitives.
+  std::vector<int> seen(boxes.size(), 0);
+  for (int i : bvh.order()) ++seen[static_cast<std::size_t>(i)];
+  for (int s : seen) EXPECT_EQ(s, 1);
+  for (const BvhNode& n : bvh.nodes()) {
+    if (!n.leaf()) continue;
+    EXPECT_LE(n.count, 16);
+    for (int k = 0; k < n.count; ++k) {
+      const Aabb& b = boxes[static_cast<std::size_t>(bvh.order()[static_cast<std::size_t>(n.offset + k)])];
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_LE(n.box.lo[a], b.lo[a]);
+        EXPECT_GE(n.box.hi[a], b.hi[a]);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lumiflow::render
