@@ -44,11 +44,16 @@ inline RVec<Dim> clamp_to_domain(RVec<Dim> x, const RVec<Dim>& size) {
   return x;
 }
 
-// Departure point of the sample at x after a step dt through `vel`'s velocity.
+// Departure point of the sample at x after a step dt through `vel`'s velocity. `own` ≥ 0
+// says that x is a face of that axis whose velocity component is the stored value `own_value`
+// (linear interpolation at a sample returns it exactly, so this only saves work).
 template <int Dim>
-inline RVec<Dim> departure_point(const MacGrid<Dim>& vel, const RVec<Dim>& x, double dt, Backtrace mode) {
+inline RVec<Dim> departure_point(const MacGrid<Dim>& vel, const RVec<Dim>& x, double dt, Backtrace mode, int own = -1,
+                                 double own_value = 0.0) {
   const RVec<Dim> size = vel.domain_size();
-  const RVec<Dim> u = vel.velocity_at(x);
+  RVec<Dim> u;
+  const double inv_h = 1.0 / vel.h;
+  for (int a = 0; a < Dim; ++a) u[a] = a == own ? own_value : sample_linear(vel.vel[a], x, inv_h);
   if (mode == Backtrace::Euler) return clamp_to_domain(x - dt * u, size);
   const RVec<Dim> mid = clamp_to_domain(x - (0.5 * dt) * u, size);
   return clamp_to_domain(x - dt * vel.velocity_at(mid), size);
@@ -59,7 +64,8 @@ inline RVec<Dim> departure_point(const MacGrid<Dim>& vel, const RVec<Dim>& x, do
 // and temperature). src and dst must be different fields of the same shape.
 template <int Dim>
 void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* src, Field<Dim>* const* dst, int count,
-                            double dt, Backtrace backtrace, Interpolation interp, const SampleBox<Dim>& box) {
+                            double dt, Backtrace backtrace, Interpolation interp, const SampleBox<Dim>& box,
+                            int own_axis = -1) {
   const double inv_h = 1.0 / vel.h;
   const int nx = box.hi[0] - box.lo[0];
   if (nx <= 0 || count <= 0) return;
@@ -83,7 +89,8 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
       c[0] = box.lo[0] + i;
       RVec<Dim> x;
       for (int a = 0; a < Dim; ++a) x[a] = (c[a] + layout.offset[a]) * vel.h;
-      const RVec<Dim> from = departure_point(vel, x, dt, backtrace);
+      const double own = own_axis >= 0 ? vel.vel[own_axis].data[static_cast<std::size_t>(id)] : 0.0;
+      const RVec<Dim> from = departure_point(vel, x, dt, backtrace, own_axis, own);
       for (int k = 0; k < count; ++k) dst[k]->data[static_cast<std::size_t>(id)] = sample(*src[k], from, inv_h, interp);
     }
   });
@@ -91,22 +98,23 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
 
 template <int Dim>
 void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>& src, Field<Dim>& dst, double dt,
-                            Backtrace backtrace, Interpolation interp, const SampleBox<Dim>& box) {
+                            Backtrace backtrace, Interpolation interp, const SampleBox<Dim>& box, int own_axis = -1) {
   const Field<Dim>* s[1] = {&src};
   Field<Dim>* d[1] = {&dst};
-  advect_semi_lagrangian(vel, s, d, 1, dt, backtrace, interp, box);
+  advect_semi_lagrangian(vel, s, d, 1, dt, backtrace, interp, box, own_axis);
 }
 
-// Full advection of one field with the chosen scheme (linear interpolation inside MacCormack).
+// Full advection of one field with the chosen scheme. own_axis ≥ 0: src is vel.vel[own_axis]
+// (velocity self-advection; its own component needs no interpolation at its faces).
 template <int Dim>
 void advect(const MacGrid<Dim>& vel, const Field<Dim>& src, Field<Dim>& dst, double dt, const AdvectionParams& p,
-            Interpolation interp) {
+            Interpolation interp, int own_axis = -1) {
   const SampleBox<Dim> box = SampleBox<Dim>::all(src);
   dst = src;
-  advect_semi_lagrangian(vel, src, dst, dt, p.backtrace, interp, box);
+  advect_semi_lagrangian(vel, src, dst, dt, p.backtrace, interp, box, own_axis);
   if (p.scheme == AdvectionScheme::SemiLagrangian) return;
   Field<Dim> back = src;
-  advect_semi_lagrangian(vel, dst, back, -dt, p.backtrace, interp, box);
+  advect_semi_lagrangian(vel, dst, back, -dt, p.backtrace, interp, box, own_axis);
   const double inv_h = 1.0 / vel.h;
   maybe_parallel_for(src.count(), src.count(), [&](std::ptrdiff_t id) {
     const IVec<Dim> c = src.coord(id);
@@ -115,7 +123,8 @@ void advect(const MacGrid<Dim>& vel, const Field<Dim>& src, Field<Dim>& dst, dou
     const double fwd = dst.data[static_cast<std::size_t>(id)];
     const double corrected = fwd + 0.5 * (src.data[static_cast<std::size_t>(id)] - back.data[static_cast<std::size_t>(id)]);
     double lo, hi;
-    stencil_range(src, departure_point(vel, x, dt, p.backtrace), inv_h, lo, hi);
+    const double own = own_axis >= 0 ? vel.vel[own_axis].data[static_cast<std::size_t>(id)] : 0.0;
+    stencil_range(src, departure_point(vel, x, dt, p.backtrace, own_axis, own), inv_h, lo, hi);
     back.data[static_cast<std::size_t>(id)] = (corrected < lo || corrected > hi) ? fwd : corrected;
   });
   dst.data.swap(back.data);

@@ -84,7 +84,7 @@ void SmokeSolver<Dim>::apply_sources() {
 template <int Dim>
 void SmokeSolver<Dim>::advect_velocity() {
   for (int a = 0; a < Dim; ++a) old_.vel[a].data = grid_.vel[a].data;
-  for (int a = 0; a < Dim; ++a) advect(old_, old_.vel[a], grid_.vel[a], p_.dt, p_.advection, Interpolation::Linear);
+  for (int a = 0; a < Dim; ++a) advect(old_, old_.vel[a], grid_.vel[a], p_.dt, p_.advection, Interpolation::Linear, a);
 }
 
 // Phase 3, eq. (4): f = −α ρ_smoke + β (T − T_amb), evaluated at the vertical face from the
