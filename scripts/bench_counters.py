@@ -1,29 +1,36 @@
 #!/usr/bin/python3
 """Fails when a deterministic benchmark counter differs from the baseline.
 
-Deterministic counters are the user counters of Google Benchmark JSON whose names do not
-describe a rate or a time (iterations, rays, pairs, elements ...): the same code must do
-the same work. Rates (per_second, /s) and times are noise and are left to compare.py.
+Deterministic counters are the user counters of Google Benchmark JSON that count work
+(iterations, rays, pairs, cells ...): the same code must do the same work. A counter is
+taken as deterministic when its name names no time, rate or memory unit (s_/ms/us/ns
+prefixes or suffixes, per_, rate, time, rss, bytes, speedup) and, where the baseline has
+repetitions, its standard deviation there is zero. Times and rates are left to compare.py.
 """
 import json
+import re
 import sys
 
-RATE_WORDS = ("per_second", "_per_s", "rate", "time", "seconds", "ms", "bytes_per", "items_per")
+NOISY_NAME = re.compile(r"(^|_)(s|ms|us|ns)(_|$)|/s$|per_|rate|time|seconds|rss|bytes|speedup", re.IGNORECASE)
 STANDARD = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads", "iterations", "real_time",
             "cpu_time", "time_unit", "family_index", "per_family_instance_index", "aggregate_name", "aggregate_unit",
             "bytes_per_second", "items_per_second", "label", "error_occurred", "error_message"}
 
 
 def counters(path):
-    out = {}
+    """{(benchmark, counter): value} of the deterministic counters (means of repetitions)."""
+    out, varying = {}, set()
     for b in json.load(open(path))["benchmarks"]:
-        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "mean":
-            continue
+        run = b.get("run_name", b["name"])
+        aggregate = b.get("aggregate_name") if b.get("run_type") == "aggregate" else None
         for k, v in b.items():
-            if k in STANDARD or not isinstance(v, (int, float)) or any(w in k.lower() for w in RATE_WORDS):
+            if k in STANDARD or not isinstance(v, (int, float)) or NOISY_NAME.search(k):
                 continue
-            out[(b["run_name"] if "run_name" in b else b["name"], k)] = v
-    return out
+            if aggregate == "stddev" and v != 0:
+                varying.add((run, k))
+            elif aggregate in (None, "mean"):
+                out[(run, k)] = v
+    return {key: v for key, v in out.items() if key not in varying}
 
 
 def main(old_path, new_path):

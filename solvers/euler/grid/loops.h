@@ -1,9 +1,10 @@
 // Loops over grid data through core/parallel.h, run on one thread when the work is small:
 // an OpenMP fork/join costs microseconds (milliseconds when the cores are oversubscribed),
-// more than a coarse multigrid level or the seed's 10⁴-cell grids need (measured: on this
-// 2-core machine under load, 2 threads made the seed's 3D projection 10-30× slower). Both paths give the same
-// bits: loop bodies write disjoint slots, and blocked_sum associates exactly as
-// deterministic_sum does (fixed blocks summed in order).
+// more than a coarse multigrid level needs. The threshold was measured on the idle 2-core
+// machine (bench/euler): at 8192 cells, 2 threads speed up the seed's 100² step 1.2×, 128²
+// 1.3×, 256² 1.6× and the seed's 12×36×36 step 1.7×; at 65536 the seed grids got no
+// speed-up at all. Both paths give the same bits: loop bodies write disjoint slots, and
+// blocked_sum associates exactly as deterministic_sum does (fixed blocks summed in order).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -13,7 +14,7 @@
 
 namespace lumiflow::euler {
 
-inline constexpr std::ptrdiff_t kParallelCells = 65536;
+inline constexpr std::ptrdiff_t kParallelCells = 8192;
 
 // f(i) for i in [0, n); `work` is the number of cells the whole loop touches.
 template <class F>

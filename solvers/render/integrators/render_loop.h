@@ -41,7 +41,9 @@ RenderOutput render_image(int width, int height, int spp, std::uint64_t seed, F&
   const int tx = (width + tile - 1) / tile, ty = (height + tile - 1) / tile;
   std::vector<RayCounts> counts(static_cast<std::size_t>(tx) * static_cast<std::size_t>(ty));
   parallel_for_dynamic(static_cast<std::ptrdiff_t>(tx) * ty, [&](std::ptrdiff_t t) {
-    RayCounts& c = counts[static_cast<std::size_t>(t)];
+    // Counted in a local and stored once per tile: neighbouring tiles' counters share a
+    // cache line, and incrementing them in place from two threads serialises the cores.
+    RayCounts c;
     const int x0 = static_cast<int>(t % tx) * tile, y0 = static_cast<int>(t / tx) * tile;
     for (int y = y0; y < std::min(y0 + tile, height); ++y) {
       for (int x = x0; x < std::min(x0 + tile, width); ++x) {
@@ -61,6 +63,7 @@ RenderOutput render_image(int width, int height, int spp, std::uint64_t seed, F&
         }
       }
     }
+    counts[static_cast<std::size_t>(t)] = c;
   });
   for (const RayCounts& c : counts) out.rays += c;
   return out;
