@@ -27,7 +27,7 @@ TEST(Advection, UniformTranslationOfLinearFieldIsExact) {
   auto f = [](const RVec<2>& x) { return 2.0 + 0.5 * x[0] - 1.5 * x[1]; };
   for (std::ptrdiff_t c = 0; c < g.cell_count(); ++c) g.density.data[static_cast<std::size_t>(c)] = f(g.cell_center(g.density.coord(c)));
   const double dt = 0.3;
-  for (auto scheme : {AdvectionScheme::SemiLagrangian, AdvectionScheme::MacCormack})
+  for (auto scheme : {AdvectionScheme::SemiLagrangian, AdvectionScheme::MacCormack, AdvectionScheme::Bfecc})
     for (auto interp : {Interpolation::Linear, Interpolation::MonotoneCubic}) {
       Field<2> out;
       AdvectionParams p;
@@ -81,6 +81,15 @@ TEST(Advection, RotationOrderMacCormackAboutTwo) {
   const double e2 = rotation_error(128, AdvectionScheme::MacCormack, Backtrace::Rk2);
   const double order = std::log2(e1 / e2);
   std::printf("MacCormack (rk2): L1 %.3g -> %.3g, order %.2f\n", e1, e2, order);
+  EXPECT_GT(order, 1.5);
+  EXPECT_LT(e2, rotation_error(128, AdvectionScheme::SemiLagrangian, Backtrace::Euler));
+}
+
+TEST(Advection, RotationOrderBfeccAboutTwo) {
+  const double e1 = rotation_error(64, AdvectionScheme::Bfecc, Backtrace::Rk2);
+  const double e2 = rotation_error(128, AdvectionScheme::Bfecc, Backtrace::Rk2);
+  const double order = std::log2(e1 / e2);
+  std::printf("BFECC (rk2): L1 %.3g -> %.3g, order %.2f\n", e1, e2, order);
   EXPECT_GT(order, 1.5);
   EXPECT_LT(e2, rotation_error(128, AdvectionScheme::SemiLagrangian, Backtrace::Euler));
 }

@@ -78,17 +78,22 @@ double taylor_green_energy_loss(const AdvectionParams& adv, int n, double T) {
 }
 
 TEST(Smoke, TaylorGreenEnergyLossPerScheme) {
-  AdvectionParams sl, rk2, mc;
+  AdvectionParams sl, rk2, mc, bfecc;
   rk2.backtrace = Backtrace::Rk2;
   mc.scheme = AdvectionScheme::MacCormack;
   mc.backtrace = Backtrace::Rk2;
+  bfecc.scheme = AdvectionScheme::Bfecc;
+  bfecc.backtrace = Backtrace::Rk2;
   const double l_sl = taylor_green_energy_loss(sl, 32, 0.5), l_sl64 = taylor_green_energy_loss(sl, 64, 0.5);
   const double l_rk2 = taylor_green_energy_loss(rk2, 32, 0.5), l_mc = taylor_green_energy_loss(mc, 32, 0.5);
-  std::printf("Taylor-Green relative KE loss per unit time: SL 32² %.4f, SL 64² %.4f, SL+RK2 32² %.4f, MacCormack 32² %.5f\n",
-              l_sl, l_sl64, l_rk2, l_mc);
+  const double l_bfecc = taylor_green_energy_loss(bfecc, 32, 0.5);
+  std::printf("Taylor-Green relative KE loss per unit time: SL 32² %.4f, SL 64² %.4f, SL+RK2 32² %.4f, "
+              "MacCormack 32² %.5f, BFECC 32² %.5f\n",
+              l_sl, l_sl64, l_rk2, l_mc, l_bfecc);
   EXPECT_GT(l_sl, 0.0);
   EXPECT_LT(l_sl64, 0.7 * l_sl);       // the loss is numerical: it falls with resolution
   EXPECT_LT(std::abs(l_mc), 0.5 * l_sl);  // MacCormack keeps much more energy
+  EXPECT_LT(std::abs(l_bfecc), 0.5 * l_sl);  // and so does BFECC
 }
 
 TEST(Smoke, ExtrudedThreeDMatchesTwoD) {

@@ -6,6 +6,8 @@
 //              stable MacCormack method"; φ̂ = A(φ), φ̃ = A⁻(φ̂) (reverse time),
 //              φ' = φ̂ + (φ − φ̃)/2, clamped to the range of the forward stencil (reverting to
 //              φ̂ outside it); second order in space and time with the rk2 back-trace
+//              or "bfecc": Kim et al. 2005, "FlowFixer: using BFECC for fluid simulation";
+//              φ̂ = A(φ), φ̃ = A⁻(φ̂), φ' = A(φ + (φ − φ̃)/2), with the same clamp
 //   backtrace  "euler"  x − Δt u(x), as the seed; or "rk2": midpoint, x − Δt u(x − ½Δt u(x))
 // Departure points are clamped to the domain box [0, n h] (the framework clamps to (n−1)h on
 // every axis, a quirk that is not copied).
@@ -17,7 +19,7 @@
 
 namespace lumiflow::euler {
 
-enum class AdvectionScheme { SemiLagrangian, MacCormack };
+enum class AdvectionScheme { SemiLagrangian, MacCormack, Bfecc };
 enum class Backtrace { Euler, Rk2 };
 
 struct AdvectionParams {
@@ -26,7 +28,8 @@ struct AdvectionParams {
 
   void read(ParamReader& r) {
     r.get_enum("scheme", scheme, {{"semi_lagrangian", AdvectionScheme::SemiLagrangian},
-                                  {"maccormack", AdvectionScheme::MacCormack}});
+                                  {"maccormack", AdvectionScheme::MacCormack},
+                                  {"bfecc", AdvectionScheme::Bfecc}});
     r.get_enum("backtrace", backtrace, {{"euler", Backtrace::Euler}, {"rk2", Backtrace::Rk2}});
   }
 };
@@ -113,15 +116,30 @@ void advect(const MacGrid<Dim>& vel, const Field<Dim>& src, Field<Dim>& dst, dou
   dst = src;
   advect_semi_lagrangian(vel, src, dst, dt, p.backtrace, interp, box, own_axis);
   if (p.scheme == AdvectionScheme::SemiLagrangian) return;
+  // Error estimate: advect forward, then back (reverse time); φ − φ̃ is twice the error.
   Field<Dim> back = src;
   advect_semi_lagrangian(vel, dst, back, -dt, p.backtrace, interp, box, own_axis);
+  Field<Dim> bfecc_forward;
+  if (p.scheme == AdvectionScheme::Bfecc) {
+    // BFECC: correct the input by half the error, then advect the corrected field forward.
+    Field<Dim> corrected_input = src;
+    for (std::size_t i = 0; i < src.data.size(); ++i)
+      corrected_input.data[i] = src.data[i] + 0.5 * (src.data[i] - back.data[i]);
+    bfecc_forward = src;
+    advect_semi_lagrangian(vel, corrected_input, bfecc_forward, dt, p.backtrace, interp, box, own_axis);
+  }
   const double inv_h = 1.0 / vel.h;
   maybe_parallel_for(src.count(), src.count(), [&](std::ptrdiff_t id) {
     const IVec<Dim> c = src.coord(id);
     RVec<Dim> x;
     for (int a = 0; a < Dim; ++a) x[a] = (c[a] + src.offset[a]) * vel.h;
     const double fwd = dst.data[static_cast<std::size_t>(id)];
-    const double corrected = fwd + 0.5 * (src.data[static_cast<std::size_t>(id)] - back.data[static_cast<std::size_t>(id)]);
+    // MacCormack corrects the output; BFECC advects the corrected input. Both are clamped
+    // to the range of the forward stencil, reverting to the first-order value outside it.
+    const double corrected =
+        p.scheme == AdvectionScheme::Bfecc
+            ? bfecc_forward.data[static_cast<std::size_t>(id)]
+            : fwd + 0.5 * (src.data[static_cast<std::size_t>(id)] - back.data[static_cast<std::size_t>(id)]);
     double lo, hi;
     const double own = own_axis >= 0 ? vel.vel[own_axis].data[static_cast<std::size_t>(id)] : 0.0;
     stencil_range(src, departure_point(vel, x, dt, p.backtrace, own_axis, own), inv_h, lo, hi);
