@@ -33,10 +33,15 @@ TEST(Advection, UniformTranslationOfLinearFieldIsExact) {
       AdvectionParams p;
       p.scheme = scheme;
       advect(g, g.density, out, dt, p, interp);
-      for (int j = 3; j < 17; ++j)
-        for (int i = 3; i < 21; ++i) {
+      // Away from the walls, where the departure points are clamped: each of the scheme's
+      // passes (1 for semi-Lagrangian and MacCormack's output, 3 chained for BFECC) reaches
+      // one stencil radius (1 cell linear, 2 cubic) further in.
+      const int passes = scheme == AdvectionScheme::Bfecc ? 3 : 1;
+      const int margin = 1 + passes * (interp == Interpolation::Linear ? 1 : 2);
+      for (int j = std::max(3, margin); j < std::min(17, 20 - margin); ++j)
+        for (int i = std::max(3, margin); i < std::min(21, 24 - margin); ++i) {
           const RVec<2> x = g.cell_center({i, j});
-          EXPECT_NEAR(out({i, j}), f(x - dt * u), 1e-12);
+          EXPECT_NEAR(out({i, j}), f(x - dt * u), 1e-12) << "scheme " << int(scheme) << " at " << i << "," << j;
         }
     }
 }
