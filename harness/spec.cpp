@@ -106,7 +106,11 @@ std::string quoted_name(const std::string& message) {
 void validate_against_schema(const Json& document, const std::string& schema_name, const fs::path& file) {
   const std::string_view text = embedded_schema(schema_name);
   if (text.empty()) throw std::logic_error("schema not embedded: " + schema_name);
-  const Json schema_json = Json::parse(text);
+  validate_against_schema(document, Json::parse(text), schema_name, file);
+}
+
+void validate_against_schema(const Json& document, const Json& schema_json, const std::string& schema_name,
+                             const fs::path& file) {
   valijson::Schema schema;
   valijson::SchemaParser parser;
   valijson::adapters::NlohmannJsonAdapter schema_adapter(schema_json);
@@ -141,7 +145,9 @@ void validate_against_schema(const Json& document, const std::string& schema_nam
     if (here && here->contains("properties"))
       for (const auto& [k, v] : (*here)["properties"].items()) allowed += (allowed.empty() ? "" : ", ") + k;
     throw SpecError(file, pointer + "/" + key,
-                    "unknown key \"" + key + "\"" + (allowed.empty() ? "" : " (allowed here: " + allowed + ")"));
+                    "unknown key \"" + key + "\"" +
+                        (allowed.empty() ? " (see " + schema_name + ")"
+                                         : " (allowed here: " + allowed + "; see " + schema_name + ")"));
   }
   if (what.rfind("Missing required property", 0) == 0)
     throw SpecError(file, pointer + "/" + quoted_name(what), "required key is missing");

@@ -61,6 +61,9 @@ std::vector<Case> expand_cases(const Experiment& experiment, const std::string& 
 // "golden.schema.json"); throws SpecError with the first violations.
 void validate_against_schema(const Json& document, const std::string& schema_name,
                              const std::filesystem::path& file);
+// The same against a schema given as a document (e.g. experiments/scenes/render/scene.schema.json).
+void validate_against_schema(const Json& document, const Json& schema, const std::string& schema_name,
+                             const std::filesystem::path& file);
 
 // Parses a JSON file; throws SpecError with the line and column of a syntax error.
 Json parse_json_file(const std::filesystem::path& file);

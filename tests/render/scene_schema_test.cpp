@@ -1,15 +1,11 @@
 // The shipped JSON scenes conform to experiments/scenes/render/scene.schema.json.
 #include <gtest/gtest.h>
-#include <valijson/adapters/nlohmann_json_adapter.hpp>
-#include <valijson/schema.hpp>
-#include <valijson/schema_parser.hpp>
-#include <valijson/validation_results.hpp>
-#include <valijson/validator.hpp>
 
 #include <filesystem>
 #include <fstream>
 
 #include "core/param_reader.h"
+#include "harness/spec.h"
 
 namespace lumiflow::render {
 namespace {
@@ -21,18 +17,14 @@ Json read_json(const std::filesystem::path& p) {
   return Json::parse(in);
 }
 
-bool conforms(const Json& schema_json, const Json& doc, std::string& why) {
-  valijson::Schema schema;
-  valijson::SchemaParser parser;
-  valijson::adapters::NlohmannJsonAdapter sa(schema_json);
-  parser.populateSchema(sa, schema);
-  valijson::Validator v(valijson::Validator::kStrongTypes);
-  valijson::ValidationResults results;
-  valijson::adapters::NlohmannJsonAdapter da(doc);
-  if (v.validate(schema, da, &results)) return true;
-  valijson::ValidationResults::Error e;
-  while (results.popError(e)) why += e.description + "; ";
-  return false;
+bool conforms(const Json& schema, const Json& doc, std::string& why) {
+  try {
+    harness::validate_against_schema(doc, schema, "scene.schema.json", "scene");
+    return true;
+  } catch (const harness::SpecError& e) {
+    why = e.what();
+    return false;
+  }
 }
 
 TEST(SceneSchema, ShippedScenesConform) {
