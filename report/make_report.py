@@ -112,6 +112,16 @@ class Context:
         plt.close(fig)
         self.entries.append({"kind": "figure", "path": path, "caption": caption})
 
+    def frames(self, images: list[Path], titles: list[str], caption: str, width: float = 2.6, height: float = 2.8) -> None:
+        """A row of images of the run store (e.g. simulation frames), each with its title."""
+        import matplotlib.image as mpimg
+        fig, axes = plt.subplots(1, len(images), figsize=(width * len(images), height), squeeze=False)
+        for ax, path, title in zip(axes[0], images, titles):
+            ax.imshow(mpimg.imread(path))
+            ax.set_title(title, fontsize=9)
+            ax.axis("off")
+        self.figure(fig, caption)
+
     def image(self, source: Path, caption: str) -> None:
         path = self._next("png")
         path.parent.mkdir(parents=True, exist_ok=True)

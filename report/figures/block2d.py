@@ -5,17 +5,11 @@ import pandas as pd
 def build(ctx):
     case = ctx.cases[0]
     frames = case.params.get("frames", [])
-    fig, axes = ctx.new_figure(ncols=len(frames), size=(2.6 * len(frames), 2.8))
-    axes = axes if len(frames) > 1 else [axes]
-    import matplotlib.image as mpimg
-    for k, (ax, t) in enumerate(zip(axes, frames)):
-        ax.imshow(mpimg.imread(case.png(f"frame{k}")))
-        ax.set_title(f"t = {t:g} s", fontsize=9)
-        ax.axis("off")
-    ctx.figure(fig, f"The seed's 2D block ({int(case.metrics['particles'])} particles) released at rest in the ±2.02 m box, "
-                    "coloured with the framework's ramp of density/5000 (ρ0 = 1000 is light blue, 2.5 ρ0 green, "
-                    "≥ 3.3 ρ0 red). With B = 70 Pa the speed of sound is 0.7 m/s, far below the 5 m/s impact speed, "
-                    "so the fluid is strongly compressed at the floor.")
+    ctx.frames([case.png(f"frame{k}") for k in range(len(frames))], [f"t = {t:g} s" for t in frames],
+               f"The seed's 2D block ({int(case.metrics['particles'])} particles) released at rest in the ±2.02 m box, "
+               "coloured with the framework's ramp of density/5000 (ρ0 = 1000 is light blue, 2.5 ρ0 green, "
+               "≥ 3.3 ρ0 red). With B = 70 Pa the speed of sound is 0.7 m/s, far below the 5 m/s impact speed, "
+               "so the fluid is strongly compressed at the floor.")
     e = case.csv("energy")
     fig, axes = ctx.new_figure(ncols=3, size=(13, 3.4))
     axes[0].plot(e.t, e.kinetic)

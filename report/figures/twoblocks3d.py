@@ -1,19 +1,14 @@
 """The seed's 3D two blocks (Figs. 8-11): side-view frames at the four stages and energy over time."""
-import matplotlib.image as mpimg
 import pandas as pd
 
 
 def build(ctx):
     case = ctx.cases[0]
     frames = case.params.get("frames", [])
-    fig, axes = ctx.new_figure(ncols=len(frames), size=(2.8 * len(frames), 3.0))
-    for k, (ax, t) in enumerate(zip(axes, frames)):
-        ax.imshow(mpimg.imread(case.png(f"frame{k}")))
-        ax.set_title(f"t = {t:g} s", fontsize=9)
-        ax.axis("off")
-    ctx.figure(fig, f"Two blocks ({int(case.metrics['particles'])} particles) thrown down at 1 m/s: side view (x right, "
-                    "z up), far particles drawn first, density/5000 colour ramp: hits the floor, splashes, hits again, "
-                    "comes to rest (seed Figs. 8-11).")
+    ctx.frames([case.png(f"frame{k}") for k in range(len(frames))], [f"t = {t:g} s" for t in frames],
+               f"Two blocks ({int(case.metrics['particles'])} particles) thrown down at 1 m/s: side view (x right, "
+               "z up), far particles drawn first, density/5000 colour ramp: hits the floor, splashes, hits again, "
+               "comes to rest (seed Figs. 8-11).", width=2.8, height=3.0)
     e = case.csv("energy")
     fig, axes = ctx.new_figure(ncols=2, size=(10, 3.4))
     axes[0].plot(e.t, e.kinetic)
