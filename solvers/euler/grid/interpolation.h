@@ -26,25 +26,35 @@ inline void lattice_coordinate(const Field<Dim>& f, const RVec<Dim>& x, double i
   t = s - base;
 }
 
+// The 2^Dim lattice samples around x that linear interpolation uses: the lower corner's
+// index, the index step along each axis (0 on an axis of one sample) and the fractions.
+template <int Dim>
+struct LinearStencil {
+  std::ptrdiff_t base = 0;
+  std::ptrdiff_t step[Dim];
+  double t[Dim];
+  LinearStencil(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
+    std::ptrdiff_t s = 1;
+    for (int a = 0; a < Dim; ++a) {
+      int b;
+      lattice_coordinate(f, x, inv_h, a, b, t[a]);
+      base += b * s;
+      step[a] = f.size[a] > 1 ? s : 0;
+      s *= f.size[a];
+    }
+  }
+};
+
 // Min and max of the 2^Dim samples around x (the stencil of linear interpolation), for the
-// MacCormack clamp.
+// MacCormack and BFECC clamps.
 template <int Dim>
 inline void stencil_range(const Field<Dim>& f, const RVec<Dim>& x, double inv_h, double& lo, double& hi) {
-  int b[Dim];
-  double t[Dim];
-  std::ptrdiff_t base = 0, s = 1;
-  std::ptrdiff_t step[Dim];
-  for (int a = 0; a < Dim; ++a) {
-    lattice_coordinate(f, x, inv_h, a, b[a], t[a]);
-    base += b[a] * s;
-    step[a] = f.size[a] > 1 ? s : 0;
-    s *= f.size[a];
-  }
-  lo = hi = f.data[static_cast<std::size_t>(base)];
+  const LinearStencil<Dim> st(f, x, inv_h);
+  lo = hi = f.data[static_cast<std::size_t>(st.base)];
   for (int corner = 1; corner < (1 << Dim); ++corner) {
-    std::ptrdiff_t id = base;
+    std::ptrdiff_t id = st.base;
     for (int a = 0; a < Dim; ++a)
-      if (corner & (1 << a)) id += step[a];
+      if (corner & (1 << a)) id += st.step[a];
     const double v = f.data[static_cast<std::size_t>(id)];
     lo = std::min(lo, v);
     hi = std::max(hi, v);
@@ -53,17 +63,10 @@ inline void stencil_range(const Field<Dim>& f, const RVec<Dim>& x, double inv_h,
 
 template <int Dim>
 inline double sample_linear(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
-  int b[Dim];
-  double t[Dim];
-  std::ptrdiff_t base = 0, s = 1;
-  std::ptrdiff_t step[Dim];
-  for (int a = 0; a < Dim; ++a) {
-    lattice_coordinate(f, x, inv_h, a, b[a], t[a]);
-    base += b[a] * s;
-    step[a] = f.size[a] > 1 ? s : 0;
-    s *= f.size[a];
-  }
-  const double* d = f.data.data() + base;
+  const LinearStencil<Dim> st(f, x, inv_h);
+  const double* t = st.t;
+  const std::ptrdiff_t* step = st.step;
+  const double* d = f.data.data() + st.base;
   if constexpr (Dim == 2) {
     const double a0 = d[0] + t[0] * (d[step[0]] - d[0]);
     const double a1 = d[step[1]] + t[0] * (d[step[1] + step[0]] - d[step[1]]);
