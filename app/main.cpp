@@ -3,7 +3,7 @@
 //   lumiflow run SPEC... [--scale quick|full] [--out DIR] [--threads N] [--force] [--case LABEL]
 //   lumiflow validate SPEC...
 //   lumiflow list [--solvers]
-//   lumiflow golden check|update [SPEC...]
+//   lumiflow golden check|update [SPEC...] [--force]
 //   lumiflow plan SPEC [--scale quick|full] [--out DIR]
 //
 // Exit status: 0 success, 1 a case or golden check failed, 2 bad input (spec or usage).
@@ -169,6 +169,8 @@ int main(int argc, char** argv) {
   golden->add_option("--golden-dir", golden_root, "golden records directory")->capture_default_str();
   golden->add_option("--experiments", experiments_dir, "experiments directory");
   add_run_options(golden, false);
+  golden->add_flag("--force", options.force, "recompute the cases even when complete (tests use it: a code change "
+                                              "that keeps the case ids must not be checked on stale results)");
 
   auto* plan = app.add_subcommand("plan", "print one shell command per case (for GNU parallel or a job array)");
   plan->add_option("specs", specs, "experiment spec files")->required();

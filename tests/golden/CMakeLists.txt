@@ -1,5 +1,6 @@
-# One ctest per shipped experiment: run its quick-scale cases (skipping complete ones) and
-# compare them with golden/. Label `golden`; the slow experiments also carry `slow`.
+# One ctest per shipped experiment: recompute its quick-scale cases (--force: the case id
+# does not change with the code, so complete cases from an earlier build would be stale)
+# and compare them with golden/. Label `golden`; the slow experiments also carry `slow`.
 file(GLOB LUMIFLOW_SPECS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/experiments/*/*.json)
 foreach(spec IN LISTS LUMIFLOW_SPECS)
   get_filename_component(family_dir ${spec} DIRECTORY)
@@ -9,7 +10,7 @@ foreach(spec IN LISTS LUMIFLOW_SPECS)
   endif()
   get_filename_component(name ${spec} NAME_WE)
   add_test(NAME golden.${family}.${name}
-    COMMAND lumiflow golden check ${spec} --out ${CMAKE_BINARY_DIR}/golden-results --quiet
+    COMMAND lumiflow golden check ${spec} --out ${CMAKE_BINARY_DIR}/golden-results --force --quiet
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_property(GLOBAL APPEND PROPERTY LUMIFLOW_GOLDEN_TESTS golden.${family}.${name})
   file(READ ${spec} spec_text)
