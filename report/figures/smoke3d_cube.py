@@ -1,4 +1,4 @@
-"""3D smoke around the cube (seed Fig. 5): slices and an emission-absorption ray march per frame."""
+"""3D smoke around the cube (seed Fig. 5): a volume rendering through the renderer's camera and slices per frame."""
 import re
 
 import numpy as np
@@ -8,10 +8,19 @@ import pandas as pd
 def build(ctx):
     c = ctx.cases[0]
     steps = sorted(int(m.group(1)) for p in c.dir.glob("slice_x_*.png") if (m := re.fullmatch(r"slice_x_(\d+)", p.stem)))
-    has_volume = (c.dir / f"volume_{steps[-1]}.pfm").exists() if steps else False
-    rows = ["slice_x", "slice_y"] + (["volume"] if has_volume else [])
-    titles = {"slice_x": "y–z slice through the source (x = 6)", "slice_y": "x–z slice through the source (y = 18)",
-              "volume": "ray march along x"}
+    if steps and (c.dir / f"volume_{steps[-1]}.png").exists():
+        cam = c.params.get("camera", {})
+        where = (f"; camera at {tuple(cam['position'])} looking at {tuple(cam['look_at'])}, "
+                 f"{cam.get('fov_deg', 40):g}° vertical field of view" if "position" in cam and "look_at" in cam else "")
+        ctx.frames([c.png(f"volume_{s}") for s in steps], [f"step {s}" for s in steps],
+                   "Volume rendering of the smoke density through the renderer's pinhole camera (NRenderer semantics"
+                   f"{where}: a 3/4 view, z up): emission–absorption ray march, white smoke on black with extinction 1 "
+                   "per unit density and length, marched exactly cell by cell (3D DDA) between the grid box's slab-test "
+                   "entry and exit; the 5×5×5 cube opaque green with Lambert shading (one directional light plus "
+                   "ambient), the 12×36×36 grid box's edges grey (near edges over the smoke, far ones behind it).",
+                   width=2.6, height=2.8)
+    rows = ["slice_x", "slice_y"]
+    titles = {"slice_x": "y–z slice through the source (x = 6)", "slice_y": "x–z slice through the source (y = 18)"}
     fig, axes = ctx.new_figure(ncols=len(steps), nrows=len(rows), size=(2.4 * len(steps), 2.5 * len(rows)))
     axes = np.atleast_2d(axes)
     if axes.shape[0] != len(rows):
@@ -22,9 +31,8 @@ def build(ctx):
             ax.imshow(c.pfm(f"{kind}_{s}").clip(0, 1), interpolation="nearest")
             ax.set_title(f"{titles[kind]}\nstep {s}" if k == 0 else f"step {s}", fontsize=7)
             ax.axis("off")
-    ctx.figure(fig, "The framework's 12×36×36 scene (z up): smoke density on two slices through the source cell and an "
-                    "emission–absorption ray march of the density along x (white smoke, extinction 1 per unit density "
-                    "and length); the 5×5×5 cube in green.")
+    ctx.figure(fig, "The framework's 12×36×36 scene (z up), one pixel per cell: smoke density (grey, clamped to [0, 1]) "
+                    "on two slices through the source cell; the 5×5×5 cube in green.")
     df = c.csv("steps")
     fig, axes = ctx.new_figure(ncols=2, size=(9, 3.4))
     axes[0].plot(df["time"], df["mass"], label="mass")

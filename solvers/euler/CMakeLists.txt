@@ -13,6 +13,8 @@ add_library(lumiflow_euler
   projection/projection.cpp
   smoke/smoke_solver.cpp
   experiments/smoke_driver.cpp
+  experiments/volume_render.cpp
   experiments/poisson_scaling.cpp
   register.cpp)
-target_link_libraries(lumiflow_euler PUBLIC lumiflow_core lumiflow_harness)
+# lumiflow_render: the volume rendering of the 3D experiments uses the renderer's camera.
+target_link_libraries(lumiflow_euler PUBLIC lumiflow_core lumiflow_harness lumiflow_render)

@@ -12,6 +12,8 @@ add_library(lumiflow_sph
   wcsph/wcsph.cpp
   wcsph/wcsph_params.cpp
   experiments/wcsph_run.cpp
+  experiments/particle_render.cpp
   experiments/wcsph_stability.cpp
   experiments/wcsph_threads.cpp)
-target_link_libraries(lumiflow_sph PUBLIC lumiflow_core lumiflow_harness)
+# lumiflow_render: the 3D particle renders use the renderer's camera.
+target_link_libraries(lumiflow_sph PUBLIC lumiflow_core lumiflow_harness lumiflow_render)

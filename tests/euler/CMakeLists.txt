@@ -1,9 +1,10 @@
 # Euler (grid smoke) suites: unit = grid pieces; physics = analytic oracles of the Poisson
-# solvers, the projection, advection and the full smoke step.
+# solvers, the projection, advection, the full smoke step and the volume rendering.
 lumiflow_add_test_suite(lumiflow_euler_unit_tests unit
   grid_test.cpp)
 lumiflow_add_test_suite(lumiflow_euler_physics_tests physics
   poisson_test.cpp
   projection_test.cpp
   advection_test.cpp
-  smoke_test.cpp)
+  smoke_test.cpp
+  volume_render_test.cpp)

@@ -9,14 +9,21 @@
 //   thread_counts  []      if given (e.g. [1, 2]): the whole run is repeated with each OpenMP
 //                          thread count; per-phase timings for each go to the timings, and the
 //                          metric identical_bits says whether all runs gave the same bits
-//   volume_render  true    3D: an emission–absorption ray march of the density along x
+//   volume_render  true    3D: images volume_f, an emission–absorption ray march of the density
+//                          through the renderer's pinhole camera (experiments/volume_render.h)
+//   camera         3D: that camera, {position, look_at, up, fov_deg, width, height} as in the
+//                  render scenes (render::read_camera, NRenderer semantics) in the grid's
+//                  coordinates (cell c spans [c·h, (c+1)·h], z up); absent keys keep the
+//                  default: the whole grid box seen from azimuth 35° (from −x towards −y),
+//                  20° above the horizontal, up (0, 0, 1), fov 40°, 256×256
 //   every SmokeParams key (dt, air_density, ambient_temperature, alpha, beta, advection,
 //   scalar_interpolation, restrict_scalars, max_speed, projection) with its default
 //
 // Outputs: series `steps` (step, time, mass, kinetic_energy, max_div_before, max_div_after,
 // mean_div_removed, iterations, relative_residual); metrics per frame f: mass_f,
 // kinetic_energy_f, max_div_f, iterations_f; summary metrics; images density_f (2D, RGB,
-// solids green as the framework's renderer) or slice_x_f, slice_y_f, volume_f (3D), and a
+// solids green as the framework's renderer) or slice_x_f, slice_y_f, volume_f (3D; the cube
+// green and Lambert-shaded, the grid box's edges grey), and a
 // one-channel raw density_final / slice_final for per-pixel goldens. Timings: seconds per phase,
 // per step, and per thread count.
 #include <algorithm>
@@ -28,7 +35,9 @@
 #include "core/parallel.h"
 #include "euler/experiments/euler_solvers.h"
 #include "euler/experiments/scene_file.h"
+#include "euler/experiments/volume_render.h"
 #include "euler/smoke/smoke_solver.h"
+#include "render/scene/scene_io.h"
 
 namespace lumiflow::euler {
 namespace {
@@ -41,20 +50,26 @@ struct SmokeDriverParams {
   std::vector<int> frames;
   std::vector<int> thread_counts;
   bool volume_render = true;
+  VolumeRenderParams volume;  // 3D only
   SmokeParams smoke;
 
   void read(ParamReader& r) {
     r.require_path("scene", scene);
+    scene_json = load_scene_json(scene);
+    dim = scene_dimension(scene_json, scene);
+    if (dim == 2) {
+      read_scene<2>(scene_json, scene);
+    } else {
+      const Scene<3> sc = read_scene<3>(scene_json, scene);
+      volume.camera = default_volume_camera(sc.size, sc.cell_size);
+    }
     r.get("steps", steps).get("frames", frames).get("thread_counts", thread_counts).get("volume_render", volume_render);
     r.check("steps", steps > 0, "a positive number of steps");
     for (int f : frames) r.check("frames", f >= 1 && f <= steps, "steps between 1 and `steps`");
     for (int t : thread_counts) r.check("thread_counts", t >= 1 && t <= 64, "thread counts from 1 to 64");
+    if (r.has("camera")) render::read_camera(r.child("camera"), volume.camera);
     smoke.read(r);
     r.finish();
-    scene_json = load_scene_json(scene);
-    dim = scene_dimension(scene_json, scene);
-    if (dim == 2) read_scene<2>(scene_json, scene);
-    else read_scene<3>(scene_json, scene);
     if (std::find(frames.begin(), frames.end(), steps) == frames.end()) frames.push_back(steps);
     std::sort(frames.begin(), frames.end());
   }
@@ -94,34 +109,6 @@ Image slice_image_3d(const MacGrid<3>& g, int axis, int at, int channels) {
       } else {
         for (int ch = 0; ch < 3; ++ch) im.at(u, row, ch) = solid ? (ch == 1 ? 1.0f : 0.0f) : clamp01(d);
       }
-    }
-  return im;
-}
-
-// Emission–absorption along +x through the density (extinction σ = 1 per unit density and
-// length, emission equal to absorption, white smoke over black): L = ∫ σρ e^{−∫σρ} ds. Rays
-// are marched cell by cell (exact for piecewise-constant density); a solid cell ends the ray
-// and shows green, attenuated by the smoke in front of it.
-Image volume_image_3d(const MacGrid<3>& g) {
-  Image im(g.n[1], g.n[2], 3);
-  for (int k = 0; k < g.n[2]; ++k)
-    for (int j = 0; j < g.n[1]; ++j) {
-      double T = 1.0, L = 0.0;
-      bool hit = false;
-      for (int i = 0; i < g.n[0] && !hit; ++i) {
-        if (g.solid_cell({i, j, k})) {
-          hit = true;
-          break;
-        }
-        const double tau = std::max(0.0, g.density({i, j, k})) * g.h;
-        const double a = 1.0 - std::exp(-tau);
-        L += T * a;
-        T *= 1.0 - a;
-      }
-      const int row = g.n[2] - 1 - k;
-      im.at(j, row, 0) = clamp01(L);
-      im.at(j, row, 1) = clamp01(L + (hit ? T : 0.0));
-      im.at(j, row, 2) = clamp01(L);
     }
   return im;
 }
@@ -166,7 +153,7 @@ RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, har
         } else {
           ctx.out.image("slice_x_" + f, slice_image_3d(g, 0, g.n[0] / 2, 3));
           ctx.out.image("slice_y_" + f, slice_image_3d(g, 1, g.n[1] / 2, 3));
-          if (p.volume_render) ctx.out.image("volume_" + f, volume_image_3d(g));
+          if (p.volume_render) ctx.out.image("volume_" + f, volume_image(g, p.volume));
         }
         ++next_frame;
       }
@@ -227,7 +214,7 @@ void run_smoke(const SmokeDriverParams& p, harness::CaseContext& ctx) {
 
 harness::SolverInfo smoke_solver_info() {
   return harness::make_solver<SmokeDriverParams>(
-      "euler_smoke", "euler", 1,
+      "euler_smoke", "euler", 2,
       "Grid smoke (MAC grid, semi-Lagrangian advection, Boussinesq buoyancy, projection) on a 2D or 3D scene",
       run_smoke);
 }

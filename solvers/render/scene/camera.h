@@ -4,6 +4,8 @@
 //   lowerLeft = pos − halfW·u − halfH·v − w; H = 2 halfW u; V = 2 halfH v
 //   shoot(s, t) = normalize(lowerLeft + s H + t V − pos), s to the right, t upwards.
 // With the default camera (pos (0,0,−3), lookAt 0) image-right is −x.
+// project() inverts shoot(); frame_box() places a camera that sees a whole box (the volume
+// and particle renders of the euler and sph experiments use both).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -35,6 +37,11 @@ class Camera {
     lower_left_ = c.position - half_w * u - half_h * v - w;
     horizontal_ = 2.0 * half_w * u;
     vertical_ = 2.0 * half_h * v;
+    u_ = u;
+    v_ = v;
+    w_ = w;
+    half_w_ = half_w;
+    half_h_ = half_h;
   }
   const CameraDesc& desc() const { return desc_; }
   int width() const { return desc_.width; }
@@ -43,10 +50,47 @@ class Camera {
   Ray shoot(double s, double t) const {
     return {desc_.position, normalize(lower_left_ + s * horizontal_ + t * vertical_ - desc_.position)};
   }
+  // The inverse of shoot(): the image coordinates (s, t) of the point p and its depth along
+  // the viewing axis (−w; > 0 in front of the camera). s and t are meaningful only for depth > 0.
+  struct Projection {
+    double s = 0.0, t = 0.0, depth = 0.0;
+  };
+  Projection project(const Vec3& p) const {
+    const Vec3 d = p - desc_.position;
+    Projection r;
+    r.depth = -dot(d, w_);
+    if (!(r.depth > 0.0)) return r;
+    // d / depth = −w + a u + b v lies on the image plane at distance 1.
+    const double a = dot(d, u_) / r.depth, b = dot(d, v_) / r.depth;
+    r.s = (a + half_w_) / (2.0 * half_w_);
+    r.t = (b + half_h_) / (2.0 * half_h_);
+    return r;
+  }
 
  private:
   CameraDesc desc_;
   Vec3 lower_left_, horizontal_, vertical_;
+  Vec3 u_, v_, w_;
+  double half_w_ = 1.0, half_h_ = 1.0;
 };
+
+// A camera looking at the centre of the box [lo, hi] from the direction `towards_camera`
+// (from the centre; need not be unit length), far enough that the box's bounding sphere fits
+// the smaller of the two fields of view, with `up` as the up vector.
+inline CameraDesc frame_box(const Vec3& lo, const Vec3& hi, const Vec3& towards_camera, const Vec3& up,
+                            double fov_deg, int width, int height) {
+  CameraDesc c;
+  c.look_at = 0.5 * (lo + hi);
+  c.up = up;
+  c.fov_deg = std::clamp(fov_deg, 20.0, 160.0);
+  c.width = width;
+  c.height = height;
+  const double half_v = 0.5 * c.fov_deg * std::numbers::pi / 180.0;
+  const double half_h = std::atan(std::tan(half_v) * width / height);
+  const double radius = 0.5 * length(hi - lo);
+  const double distance = radius / std::sin(std::min(half_v, half_h));
+  c.position = c.look_at + distance * normalize(towards_camera);
+  return c;
+}
 
 }  // namespace lumiflow::render

@@ -36,6 +36,10 @@ struct SceneLoadOptions {
   bool nrenderer_comma_quirk = true;  // .scn: reproduce NRenderer's reading of "0.05,"
 };
 
+// The JSON camera object {position, look_at, up, fov_deg, width, height} (also used by the
+// euler and sph drivers for their renders); absent keys keep the values `c` holds.
+void read_camera(ParamReader r, CameraDesc& c);
+
 // Dispatches on the extension (.json or .scn).
 Scene load_scene(const std::filesystem::path& file, const SceneLoadOptions& options = {});
 Scene parse_scene_json(const Json& json, const std::filesystem::path& base_dir, const std::string& file_label);

@@ -5,7 +5,6 @@
 #include "render/scene/scene_io.h"
 
 namespace lumiflow::render {
-namespace {
 
 void read_camera(ParamReader r, CameraDesc& c) {
   r.get("position", c.position).get("look_at", c.look_at).get("up", c.up).get("fov_deg", c.fov_deg);
@@ -14,8 +13,11 @@ void read_camera(ParamReader r, CameraDesc& c) {
   r.check("width", c.width > 0, "a positive pixel count");
   r.check("height", c.height > 0, "a positive pixel count");
   r.check("look_at", length_squared(c.look_at - c.position) > 0, "a point other than the camera position");
+  r.check("up", length_squared(cross(c.up, c.position - c.look_at)) > 0, "an up vector not parallel to the view direction");
   r.finish();
 }
+
+namespace {
 
 Material read_material_fields(ParamReader r) {
   Material m;

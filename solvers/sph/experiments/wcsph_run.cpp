@@ -8,12 +8,21 @@
 //   sample_every   0.01     series sampling interval, s
 //   frames         []       times (s) of the frames written as images frame0, frame1, ...
 //   image_size     200      pixels of the longest side of a frame
+//   render         true     3D: also write render0, render1, ... at the frame times, the
+//                           particles as Lambert-shaded spheres through a pinhole camera
+//                           (experiments/particle_render.h)
+//   camera                  3D: that camera, {position, look_at, up, fov_deg, width, height} as
+//                           in the render scenes (render::read_camera, NRenderer semantics);
+//                           absent keys keep the default: the container seen from azimuth 45°
+//                           (from +x, −y for z up) and 30° above, fov 40°, image_size²
+//   sphere_radius  0.5      3D: sphere radius in particle spacings
 //   rest_speed     0.02     time_to_rest: first time after the kinetic-energy peak at which
 //                           the rms speed stays below this (m/s) until the end
 //   report_times   []       times (s) of the metrics ke_t<k>, density_error_t<k> (k = index)
 //   front_T        [1,2,3]  dam break only: dimensionless times of the metrics front_Z_T<k>
 //
-// Outputs: series `energy` (t, kinetic, density_error, density_max, min_pair, max_height);
+// Outputs: images frame<k> (the side view of frames.h) and, in 3D, render<k> (the shaded
+// render); series `energy` (t, kinetic, density_error, density_max, min_pair, max_height);
 // metrics particles, ke_max, energy_gain (ke_max ÷ (initial kinetic + potential energy above
 // the floor); > 1: the scheme created energy), ke_final, time_to_rest, density_error_final, density_max,
 // min_pair_distance (÷ spacing), wall_clamps (particle-steps clamped at a wall), splash_height (highest particle after the first impact,
@@ -23,7 +32,9 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "render/scene/scene_io.h"
 #include "sph/experiments/frames.h"
+#include "sph/experiments/particle_render.h"
 #include "sph/experiments/scene_params.h"
 #include "sph/experiments/sph_solvers.h"
 #include "sph/wcsph/wcsph.h"
@@ -40,6 +51,8 @@ struct WcsphRunParams {
   double rest_speed = 0.02;
   std::vector<double> report_times;
   std::vector<double> front_T{1.0, 2.0, 3.0};
+  bool shaded_render = true;  // key "render"
+  ParticleRenderParams particles;  // 3D only
 
   void read(ParamReader& r) {
     sim = read_scene_and_overrides(r);
@@ -48,6 +61,19 @@ struct WcsphRunParams {
     r.check("t_end", t_end > 0, "a positive simulated time in seconds");
     r.check("sample_every", sample_every > 0, "a positive sampling interval in seconds");
     r.check("image_size", image_size >= 16 && image_size <= 2048, "a frame size of 16 to 2048 pixels");
+    r.get("render", shaded_render).get("sphere_radius", particles.sphere_radius);
+    r.check("sphere_radius", particles.sphere_radius > 0, "a positive radius in particle spacings");
+    if (sim.dim == 3) {
+      // The box and the up axis as the solver will see them (resolve_geometry, and the axis of
+      // the largest |gravity| component by Wcsph::init's rule).
+      const WcsphParams q = resolve_geometry(sim);
+      int up = 2;
+      for (int a = 0; a < 3; ++a)
+        if (std::abs(q.gravity[static_cast<std::size_t>(a)]) > std::abs(q.gravity[static_cast<std::size_t>(up)])) up = a;
+      particles.camera = default_particle_camera(Vec3{q.box_lo[0], q.box_lo[1], q.box_lo[2]},
+                                                 Vec3{q.box_hi[0], q.box_hi[1], q.box_hi[2]}, up, image_size);
+    }
+    if (r.has("camera")) render::read_camera(r.child("camera"), particles.camera);
     r.check("rest_speed", rest_speed > 0, "a positive speed");
     for (double t : frames) r.check("frames", t >= 0 && t <= t_end, "frame times within [0, t_end]");
     for (double t : report_times) r.check("report_times", t >= 0 && t <= t_end, "report times within [0, t_end]");
@@ -136,6 +162,8 @@ void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
     }
     while (next_frame < p.frames.size() && t + 1e-12 >= p.frames[next_frame]) {
       ctx.out.image("frame" + std::to_string(next_frame), render_frame(s, p.image_size));
+      if constexpr (Dim == 3)
+        if (p.shaded_render) ctx.out.image("render" + std::to_string(next_frame), render_particles(s, p.particles));
       ++next_frame;
     }
     if (t >= p.t_end - 1e-12) break;
@@ -179,7 +207,7 @@ void run_wcsph(const WcsphRunParams& p, harness::CaseContext& ctx) {
 }  // namespace
 
 harness::SolverInfo wcsph_run_solver() {
-  return harness::make_solver<WcsphRunParams>("wcsph_run", "sph", 2,
+  return harness::make_solver<WcsphRunParams>("wcsph_run", "sph", 3,
                                               "Weakly compressible SPH (2D/3D) of a scene: energy, density, frames",
                                               run_wcsph);
 }
