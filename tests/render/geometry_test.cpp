@@ -92,6 +92,43 @@ TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
   EXPECT_GT(hits, 5000);
 }
 
+// Coincident primitives (the same triangle twice, with different materials) hit at exactly
+// the same t: the BVH must report the one first in the scene, as the linear loop does,
+// whatever order its traversal meets them in.
+TEST(Bvh, TiesGoToThePrimitiveFirstInTheScene) {
+  Rng rng(11);
+  Scene brute, fast;
+  std::vector<Triangle> tris;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 c = rnd(rng, -5, 5);
+    tris.push_back(Triangle::from_vertices(c, c + rnd(rng, -1, 1), c + rnd(rng, -1, 1)));
+  }
+  int material = 0;
+  for (Scene* s : {&brute, &fast}) {
+    material = 0;
+    for (int copy = 0; copy < 2; ++copy)
+      for (const Triangle& t : tris) {
+        s->add_material(Material{});
+        s->add_triangle(t, material++);
+      }
+  }
+  brute.prepare(Accel::None);
+  fast.prepare(Accel::Bvh);
+  int hits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Ray r{rnd(rng, -7, 7), normalize(rnd(rng, -1, 1))};
+    SurfaceHit a, b;
+    const bool ha = brute.intersect(r, 1e-9, kInfinity, a), hb = fast.intersect(r, 1e-9, kInfinity, b);
+    ASSERT_EQ(ha, hb) << i;
+    if (!ha) continue;
+    ++hits;
+    ASSERT_EQ(a.t, b.t) << i;
+    ASSERT_LT(a.material, 400) << i;  // the first copy
+    ASSERT_EQ(a.material, b.material) << i;
+  }
+  EXPECT_GT(hits, 2000);
+}
+
 TEST(Bvh, AutoBuildsOnlyWhenItPays) {
   Scene one;
   one.add_material(Material{});

@@ -80,7 +80,7 @@ void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
 
 harness::SolverInfo dielectric_compare_solver() {
   return harness::make_solver<DielectricParams>(
-      "dielectric_compare", "render", 3, "Whitted dielectric: exact Fresnel + TIR against the seed's unweighted sum",
+      "dielectric_compare", "render", 4, "Whitted dielectric: exact Fresnel + TIR against the seed's unweighted sum",
       run_dielectric);
 }
 

@@ -91,7 +91,7 @@ void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
 }  // namespace
 
 harness::SolverInfo integrator_compare_solver() {
-  return harness::make_solver<CompareParams>("integrator_compare", "render", 4,
+  return harness::make_solver<CompareParams>("integrator_compare", "render", 5,
                                              "ray cast, Whitted and path tracing: error against a converged reference vs time",
                                              run_compare);
 }

@@ -48,7 +48,7 @@ void run_render_image(const RenderImageParams& p, harness::CaseContext& ctx) {
 }  // namespace
 
 harness::SolverInfo render_image_solver() {
-  return harness::make_solver<RenderImageParams>("render_image", "render", 3,
+  return harness::make_solver<RenderImageParams>("render_image", "render", 4,
                                                  "one image of a scene by ray cast, Whitted or path tracing",
                                                  run_render_image);
 }

@@ -96,7 +96,7 @@ void run_roulette(const RouletteStudyParams& p, harness::CaseContext& ctx) {
 
 harness::SolverInfo roulette_study_solver() {
   return harness::make_solver<RouletteStudyParams>(
-      "roulette_study", "render", 3, "a Russian roulette setting: rays, error, bias and black dots against no roulette",
+      "roulette_study", "render", 4, "a Russian roulette setting: rays, error, bias and black dots against no roulette",
       run_roulette);
 }
 

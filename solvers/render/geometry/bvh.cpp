@@ -1,4 +1,5 @@
 #include "render/geometry/bvh.h"
+#include "render/geometry/wide_bvh.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -105,6 +106,81 @@ void Bvh::build(const std::vector<Aabb>& boxes, const BvhBuildParams& params) {
   b.centres.reserve(boxes.size());
   for (const auto& box : boxes) b.centres.push_back(box.centre());
   b.build(0, static_cast<int>(boxes.size()), 0);
+}
+
+}  // namespace lumiflow::render
+
+// ---- The four-wide collapse (wide_bvh.h) ----
+namespace lumiflow::render {
+namespace {
+
+double box_area(const NodeBox& b) {
+  const double ex = double(b.hi[0]) - b.lo[0], ey = double(b.hi[1]) - b.lo[1], ez = double(b.hi[2]) - b.lo[2];
+  return 2.0 * (ex * ey + ey * ez + ez * ex);
+}
+
+struct Collapser {
+  const std::vector<BvhNode>& bin;
+  std::vector<WideNode>& wide;
+
+  // Writes the wide node for the children of binary interior node `b` (or for the single
+  // leaf `b` at the root) and returns its index.
+  int collapse(int b) {
+    // Step 1: open the largest interior child until four children (or only leaves) remain.
+    int kids[4];
+    int k = 0;
+    const BvhNode& n = bin[static_cast<std::size_t>(b)];
+    if (n.leaf()) {
+      kids[k++] = b;
+    } else {
+      kids[k++] = b + 1;
+      kids[k++] = n.offset;
+    }
+    while (k < 4) {
+      int best = -1;
+      double best_area = -1.0;
+      for (int i = 0; i < k; ++i) {
+        const BvhNode& c = bin[static_cast<std::size_t>(kids[i])];
+        if (!c.leaf() && box_area(c.box) > best_area) { best_area = box_area(c.box); best = i; }
+      }
+      if (best < 0) break;
+      const int opened = kids[best];
+      kids[best] = opened + 1;
+      kids[k++] = bin[static_cast<std::size_t>(opened)].offset;
+    }
+    // Step 2: fill the slots; interior children recurse after this node is placed.
+    const int self = static_cast<int>(wide.size());
+    wide.emplace_back();
+    for (int i = 0; i < 4; ++i) {
+      WideNode& w = wide[static_cast<std::size_t>(self)];
+      if (i >= k) {
+        for (int a = 0; a < 3; ++a) { w.bounds[a][i] = INFINITY; w.bounds[3 + a][i] = -INFINITY; }
+        w.ref[i] = 0;
+        w.count[i] = -1;
+        continue;
+      }
+      const BvhNode& c = bin[static_cast<std::size_t>(kids[i])];
+      for (int a = 0; a < 3; ++a) { w.bounds[a][i] = c.box.lo[a]; w.bounds[3 + a][i] = c.box.hi[a]; }
+      if (c.leaf()) {
+        w.ref[i] = c.offset;
+        w.count[i] = c.count;
+      } else {
+        const int child = collapse(kids[i]);  // may reallocate `wide`
+        wide[static_cast<std::size_t>(self)].ref[i] = child;
+        wide[static_cast<std::size_t>(self)].count[i] = 0;
+      }
+    }
+    return self;
+  }
+};
+
+}  // namespace
+
+void WideBvh::build(const Bvh& binary) {
+  nodes_.clear();
+  if (binary.empty()) return;
+  nodes_.reserve(binary.nodes().size() / 2 + 1);
+  Collapser{binary.nodes(), nodes_}.collapse(0);
 }
 
 }  // namespace lumiflow::render

@@ -3,9 +3,9 @@
 //
 // Parameters (defaults): max_leaf 4 primitives, 16 bins per axis, traversal/intersection
 // cost ratio 1 (pbrt's). Nodes are stored depth-first: an interior node's first child
-// follows it, the second child is at `offset`. The BVH holds only indices; the caller
-// intersects its own primitives through a callback, so the same tree serves spheres,
-// triangles and parallelograms mixed.
+// follows it, the second child is at `offset`. The BVH holds only indices into the caller's
+// primitives, so the same tree serves spheres, triangles and parallelograms mixed. Rays do
+// not traverse this tree: it is collapsed into the four-wide WideBvh (wide_bvh.h).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -46,31 +46,6 @@ struct BvhBuildParams {
   int bins = 16;
 };
 
-// Ray data precomputed once per traversal for the slab tests.
-struct RaySlabs {
-  Vec3 inv, o_inv;
-  int neg[3];
-  explicit RaySlabs(const Ray& r) {
-    for (int a = 0; a < 3; ++a) {
-      inv[a] = 1.0 / r.d[a];
-      o_inv[a] = r.o[a] * inv[a];
-      neg[a] = inv[a] < 0.0;
-    }
-  }
-  // Kay–Kajiya slabs with the near/far planes chosen by the direction's signs.
-  bool hit(const NodeBox& b, double t_min, double t_max) const {
-    const float* planes[2] = {b.lo, b.hi};
-    for (int a = 0; a < 3; ++a) {
-      const double t0 = static_cast<double>(planes[neg[a]][a]) * inv[a] - o_inv[a];
-      const double t1 = static_cast<double>(planes[1 - neg[a]][a]) * inv[a] - o_inv[a];
-      // NaN (0 · ∞ on a slab face) keeps the previous bound.
-      t_min = t0 > t_min ? t0 : t_min;
-      t_max = t1 < t_max ? t1 : t_max;
-    }
-    return t_min <= t_max;
-  }
-};
-
 class Bvh {
  public:
   Bvh() = default;
@@ -78,62 +53,6 @@ class Bvh {
   bool empty() const { return nodes_.empty(); }
   const std::vector<BvhNode>& nodes() const { return nodes_; }
   const std::vector<int>& order() const { return order_; }
-  // After the caller has stored its primitives in order() order: leaves then index them
-  // directly (contiguous memory in traversal order).
-  void set_identity_order() {
-    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
-  }
-
-  // Closest hit: `hit(prim, t_max)` intersects primitive `prim` and lowers t_max on a hit.
-  // The near child (by the ray's sign on the split axis) is visited first so that t_max
-  // shrinks early; a popped node is tested against the current t_max. (Testing both
-  // children at the parent measured slower here: bench/render, sphere100k.)
-  template <class F>
-  void closest(const Ray& r, double t_min, double& t_max, F&& hit) const {
-    if (nodes_.empty()) return;
-    const RaySlabs slabs(r);
-    int stack[64];
-    int sp = 0, node = 0;
-    for (;;) {
-      const BvhNode& n = nodes_[static_cast<std::size_t>(node)];
-      if (slabs.hit(n.box, t_min, t_max)) {
-        if (n.leaf()) {
-          for (int i = 0; i < n.count; ++i) hit(order_[static_cast<std::size_t>(n.offset + i)], t_max);
-        } else {
-          if (slabs.neg[n.axis()]) { stack[sp++] = node + 1; node = n.offset; }
-          else { stack[sp++] = n.offset; node = node + 1; }
-          continue;
-        }
-      }
-      if (sp == 0) break;
-      node = stack[--sp];
-    }
-  }
-
-  // Any hit: `hit(prim)` returns true when primitive `prim` blocks the ray.
-  template <class F>
-  bool any(const Ray& r, double t_min, double t_max, F&& hit) const {
-    if (nodes_.empty()) return false;
-    const RaySlabs slabs(r);
-    int stack[64];
-    int sp = 0, node = 0;
-    for (;;) {
-      const BvhNode& n = nodes_[static_cast<std::size_t>(node)];
-      if (slabs.hit(n.box, t_min, t_max)) {
-        if (n.leaf()) {
-          for (int i = 0; i < n.count; ++i)
-            if (hit(order_[static_cast<std::size_t>(n.offset + i)])) return true;
-        } else {
-          stack[sp++] = n.offset;
-          node = node + 1;
-          continue;
-        }
-      }
-      if (sp == 0) break;
-      node = stack[--sp];
-    }
-    return false;
-  }
 
  private:
   std::vector<BvhNode> nodes_;

@@ -1,5 +1,7 @@
 #include "render/scene/scene.h"
 
+#include <bit>
+#include <cstdint>
 #include <stdexcept>
 
 namespace lumiflow::render {
@@ -54,14 +56,18 @@ void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
           break;
       }
     }
-    bvh_.build(boxes, bvh);
+    Bvh binary;
+    binary.build(boxes, bvh);
     // Store the primitives (and their shapes) in leaf order, so that a leaf's
     // primitives are contiguous in memory; primitive ids change accordingly.
     std::vector<Primitive> prims;
     std::vector<Sphere> sph;
     std::vector<Triangle> tri;
     std::vector<Parallelogram> par;
-    for (int i : bvh_.order()) {
+    scene_rank_.clear();
+    scene_rank_.reserve(primitives.size());
+    for (int i : binary.order()) {
+      scene_rank_.push_back(i);
       Primitive p = primitives[static_cast<std::size_t>(i)];
       const auto k = static_cast<std::size_t>(p.index);
       switch (p.kind) {
@@ -78,9 +84,12 @@ void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
     spheres = std::move(sph);
     triangles = std::move(tri);
     parallelograms = std::move(par);
-    bvh_.set_identity_order();
+    bvh_.build(binary);  // leaves now index the reordered primitives directly
+    triangles_only_ = triangles.size() == primitives.size();
   } else {
-    bvh_ = Bvh{};
+    bvh_ = WideBvh{};
+    triangles_only_ = false;
+    scene_rank_.clear();
   }
 }
 
@@ -121,13 +130,37 @@ void Scene::fill_hit(int prim, const Ray& r, double t, SurfaceHit& hit) const {
   }
 }
 
+// The closest-hit rule: the smallest t in (t_min, t_max); among primitives at exactly the
+// same t (two walls meeting at an edge), the one first in the scene, i.e. the lowest index
+// before the BVH reordered them. The linear loop gets that by testing in scene order with a
+// strict <; the BVH visits leaves in an order of its own, so each test there includes the
+// current t (one ulp up) and an equal t is decided by the scene rank. The answer is then the
+// same with or without the BVH, whatever its shape or traversal order.
+namespace {
+inline double next_up(double t) {
+  return t >= 0.0 && t < kInfinity ? std::bit_cast<double>(std::bit_cast<std::uint64_t>(t) + 1u) : t;
+}
+}  // namespace
+
 bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit) const {
   int best = -1;
   double t_best = t_max;
-  if (use_bvh_) {
-    bvh_.closest(r, t_min, t_best, [&](int prim, double& tm) {
-      const double t = hit_t(*this, prim, r, t_min, tm);
-      if (t > t_min) { tm = t; best = prim; }
+  auto consider = [&](int prim, double t, double& tm) {
+    if (t > t_min && (t < tm || (best >= 0 && scene_rank_[static_cast<std::size_t>(prim)] <
+                                                  scene_rank_[static_cast<std::size_t>(best)]))) {
+      tm = t;
+      best = prim;
+    }
+  };
+  if (use_bvh_ && triangles_only_) {
+    // A mesh: in leaf order primitive i is triangle i, so no dispatch on the kind.
+    bvh_.closest(r, t_min, t_best, [&](int first, int count, double& tm) {
+      for (int prim = first; prim < first + count; ++prim)
+        consider(prim, intersect_triangle(triangles[static_cast<std::size_t>(prim)], r, t_min, next_up(tm)), tm);
+    });
+  } else if (use_bvh_) {
+    bvh_.closest(r, t_min, t_best, [&](int first, int count, double& tm) {
+      for (int prim = first; prim < first + count; ++prim) consider(prim, hit_t(*this, prim, r, t_min, next_up(tm)), tm);
     });
   } else {
     for (int i = 0; i < static_cast<int>(primitives.size()); ++i) {
@@ -142,7 +175,11 @@ bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit)
 
 bool Scene::occluded(const Ray& r, double t_min, double t_max) const {
   if (use_bvh_)
-    return bvh_.any(r, t_min, t_max, [&](int prim) { return hit_t(*this, prim, r, t_min, t_max) > t_min; });
+    return bvh_.any(r, t_min, t_max, [&](int first, int count) {
+      for (int prim = first; prim < first + count; ++prim)
+        if (hit_t(*this, prim, r, t_min, t_max) > t_min) return true;
+      return false;
+    });
   for (int i = 0; i < static_cast<int>(primitives.size()); ++i)
     if (hit_t(*this, i, r, t_min, t_max) > t_min) return true;
   return false;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "render/geometry/bvh.h"
+#include "render/geometry/wide_bvh.h"
 #include "render/geometry/shapes.h"
 #include "render/scene/camera.h"
 #include "render/scene/light.h"
@@ -65,7 +65,7 @@ class Scene {
   // primitives are reordered into leaf order (primitive ids change).
   void prepare(Accel accel = Accel::Auto, int bvh_min_primitives = 8, BvhBuildParams bvh = {});
   bool uses_bvh() const { return use_bvh_; }
-  const Bvh& bvh() const { return bvh_; }
+  const WideBvh& bvh() const { return bvh_; }
   const SceneFeatures& features() const { return features_; }
 
   // Closest surface hit in (t_min, t_max).
@@ -78,8 +78,10 @@ class Scene {
   double primitive_t(int prim, const Ray& r, double t_min, double t_max) const;
 
  private:
-  Bvh bvh_;
+  WideBvh bvh_;  // built from the binary SAH tree, which is not kept
   bool use_bvh_ = false;
+  bool triangles_only_ = false;  // with the BVH: primitive i is triangles[i]
+  std::vector<int> scene_rank_;  // with the BVH: primitive i's index before reordering (ties)
   SceneFeatures features_;
   void fill_hit(int prim, const Ray& r, double t, SurfaceHit& hit) const;
 };
