@@ -2,7 +2,9 @@
 // smooth ones; interpolation exact for linear fields; grid bookkeeping.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "euler/grid/mac_grid.h"
@@ -71,6 +73,33 @@ TEST(Interpolation, CubicIsMonotoneOnMonotoneData) {
     EXPECT_LE(v, 1.0);
   }
   EXPECT_DOUBLE_EQ(monotone_cubic_1d(3, 5, 5, 7, 0.4), 5.0);  // flat interval stays flat
+}
+
+// The branch-free tangent clamp gives the same bits as the framework's branches, on data
+// with many equal neighbours (Δq = 0) and both signs.
+TEST(Interpolation, BranchFreeCubicEqualsTheBranchyClamp) {
+  auto branchy = [](double q1, double q2, double q3, double q4, double t) {
+    const double dq = q3 - q2;
+    double d1 = 0.5 * (q3 - q1), d2 = 0.5 * (q4 - q2);
+    if (dq > 0) { d1 = std::max(d1, 0.0); d2 = std::max(d2, 0.0); }
+    else if (dq < 0) { d1 = std::min(d1, 0.0); d2 = std::min(d2, 0.0); }
+    else { d1 = d2 = 0.0; }
+    const double a3 = d1 + d2 - 2.0 * dq, a2 = 3.0 * dq - 2.0 * d1 - d2;
+    return ((a3 * t + a2) * t + d1) * t + q2;
+  };
+  const double values[] = {0.0, 1.0, -1.0, 0.5, 2.0, 1e-300, -3.25};
+  int checked = 0;
+  for (double q1 : values)
+    for (double q2 : values)
+      for (double q3 : values)
+        for (double q4 : values)
+          for (double t : {0.0, 0.3, 0.5, 0.999}) {
+            const double a = monotone_cubic_1d(q1, q2, q3, q4, t), b = branchy(q1, q2, q3, q4, t);
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(a + 0.0), std::bit_cast<std::uint64_t>(b + 0.0))
+                << q1 << " " << q2 << " " << q3 << " " << q4 << " " << t;
+            ++checked;
+          }
+  EXPECT_EQ(checked, 7 * 7 * 7 * 7 * 4);
 }
 
 TEST(MacGrid, BoundaryFacesAndWalls) {

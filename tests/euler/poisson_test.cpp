@@ -77,6 +77,44 @@ PoissonLevel<2> plate_system(int nx, int ny) {
   return build_fine_level<2>(g.n, g.solid);
 }
 
+// The fine level's unit-link stencil (no weight arrays read) gives the same bits as the
+// weighted stencil for vectors that are 0 where there is no equation (solids, ghosts).
+TEST(Poisson, UnitLinkStencilEqualsTheWeightedOne) {
+  MacGrid<3> g({13, 11, 9}, 1.0);
+  for (std::ptrdiff_t id = 0; id < g.cell_count(); ++id) {
+    const IVec<3> c = g.density.coord(id);
+    if ((c[0] >= 4 && c[0] <= 7 && c[1] >= 3 && c[1] <= 6 && c[2] >= 2 && c[2] <= 5) || (c[0] == 10 && c[2] == 3))
+      g.solid[static_cast<std::size_t>(id)] = 1;
+  }
+  const PoissonLevel<3> unit = build_fine_level<3>(g.n, g.solid);
+  ASSERT_TRUE(unit.unit_links);
+  PoissonLevel<3> weighted = unit;
+  weighted.unit_links = false;
+  std::vector<double> x = random_rhs(unit, 3), b = random_rhs(unit, 4);
+  for (std::ptrdiff_t c = 0; c < unit.size; ++c)
+    if (unit.diag[c] <= 0) {
+      ASSERT_EQ(x[c], 0.0);  // the invariant the shortcut relies on
+    }
+  std::vector<double> y1 = unit.vector(), y2 = unit.vector();
+  unit.apply(x, y1);
+  weighted.apply(x, y2);
+  EXPECT_EQ(y1, y2);
+  unit.residual(b, x, y1);
+  weighted.residual(b, x, y2);
+  EXPECT_EQ(y1, y2);
+  std::vector<double> x1 = x, x2 = x;
+  for (int colour : {0, 1, 0}) {
+    unit.gauss_seidel_colour(b, x1, colour, 1.0);
+    weighted.gauss_seidel_colour(b, x2, colour, 1.0);
+    unit.gauss_seidel_colour(b, x1, colour, 1.7);
+    weighted.gauss_seidel_colour(b, x2, colour, 1.7);
+  }
+  EXPECT_EQ(x1, x2);
+  double moved = 0.0;
+  for (std::ptrdiff_t c = 0; c < unit.size; ++c) moved = std::max(moved, std::abs(x1[c] - x[c]));
+  EXPECT_GT(moved, 1e-3);  // the sweeps did something
+}
+
 TEST(Poisson, AllSolversAgreeWithEigen2D) {
   const PoissonLevel<2> A = plate_system(24, 20);
   const std::vector<double> b = random_rhs(A, 11);

@@ -51,7 +51,7 @@ inline RVec<Dim> clamp_to_domain(RVec<Dim> x, const RVec<Dim>& size) {
 // says that x is a face of that axis whose velocity component is the stored value `own_value`
 // (linear interpolation at a sample returns it exactly, so this only saves work).
 template <int Dim>
-inline RVec<Dim> departure_point(const MacGrid<Dim>& vel, const RVec<Dim>& x, double dt, Backtrace mode, int own = -1,
+[[gnu::always_inline]] inline RVec<Dim> departure_point(const MacGrid<Dim>& vel, const RVec<Dim>& x, double dt, Backtrace mode, int own = -1,
                                  double own_value = 0.0) {
   const RVec<Dim> size = vel.domain_size();
   RVec<Dim> u;
@@ -94,7 +94,14 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
       for (int a = 0; a < Dim; ++a) x[a] = (c[a] + layout.offset[a]) * vel.h;
       const double own = own_axis >= 0 ? vel.vel[own_axis].data[static_cast<std::size_t>(id)] : 0.0;
       const RVec<Dim> from = departure_point(vel, x, dt, backtrace, own_axis, own);
-      for (int k = 0; k < count; ++k) dst[k]->data[static_cast<std::size_t>(id)] = sample(*src[k], from, inv_h, interp);
+      // One stencil for all the fields (they share the layout).
+      if (interp == Interpolation::Linear) {
+        const LinearStencil<Dim> st(layout, from, inv_h);
+        for (int k = 0; k < count; ++k) dst[k]->data[static_cast<std::size_t>(id)] = interpolate(st, *src[k]);
+      } else {
+        const CubicStencil<Dim> st(layout, from, inv_h);
+        for (int k = 0; k < count; ++k) dst[k]->data[static_cast<std::size_t>(id)] = interpolate(st, *src[k]);
+      }
     }
   });
 }

@@ -6,6 +6,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "euler/grid/field.h"
 
@@ -61,9 +62,10 @@ inline void stencil_range(const Field<Dim>& f, const RVec<Dim>& x, double inv_h,
   }
 }
 
+// Linear interpolation with the stencil's weights (the same stencil serves every field of
+// the same layout: density and temperature share their departure points).
 template <int Dim>
-inline double sample_linear(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
-  const LinearStencil<Dim> st(f, x, inv_h);
+inline double interpolate(const LinearStencil<Dim>& st, const Field<Dim>& f) {
   const double* t = st.t;
   const std::ptrdiff_t* step = st.step;
   const double* d = f.data.data() + st.base;
@@ -81,56 +83,73 @@ inline double sample_linear(const Field<Dim>& f, const RVec<Dim>& x, double inv_
   }
 }
 
+template <int Dim>
+inline double sample_linear(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
+  return interpolate(LinearStencil<Dim>(f, x, inv_h), f);
+}
+
 // 1D monotone cubic Hermite on q1..q4 at fraction t between q2 and q3. The tangents
 // (q3-q1)/2 and (q4-q2)/2 are clamped to the sign of Δq = q3-q2 (zero when Δq = 0), as the
 // framework does. (The framework's `else if (deltaq < 0.0001)` quirk, which also treats
 // small positive Δq as negative, is not copied.)
+//
+//
+// The clamp is written branch-free, as a clamp of both tangents to [lo, hi] = [0, ∞) for
+// Δq > 0, (−∞, 0] for Δq < 0 and [0, 0] otherwise (the same values as the branches): the signs
+// in smoke are data-dependent, and branches here mispredicted on a large share of samples.
 inline double monotone_cubic_1d(double q1, double q2, double q3, double q4, double t) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
   const double dq = q3 - q2;
-  double d1 = 0.5 * (q3 - q1), d2 = 0.5 * (q4 - q2);
-  if (dq > 0) {
-    d1 = std::max(d1, 0.0);
-    d2 = std::max(d2, 0.0);
-  } else if (dq < 0) {
-    d1 = std::min(d1, 0.0);
-    d2 = std::min(d2, 0.0);
-  } else {
-    d1 = d2 = 0.0;
-  }
+  const double lo = dq < 0 ? -inf : 0.0, hi = dq > 0 ? inf : 0.0;
+  const double d1 = std::min(std::max(0.5 * (q3 - q1), lo), hi);
+  const double d2 = std::min(std::max(0.5 * (q4 - q2), lo), hi);
   const double a3 = d1 + d2 - 2.0 * dq;
   const double a2 = 3.0 * dq - 2.0 * d1 - d2;
   return ((a3 * t + a2) * t + d1) * t + q2;
 }
 
+// The 4^Dim samples of the tensor-product cubic around x: per axis the four offsets
+// base−1..base+2, clamped to the lattice (edge stencils clamped), and the fraction.
 template <int Dim>
-inline double sample_cubic(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
-  // Per axis: four indices base-1..base+2, clamped to the lattice (edge stencils clamped).
+struct CubicStencil {
   std::ptrdiff_t off[Dim][4];
   double t[Dim];
-  std::ptrdiff_t s = 1;
-  for (int a = 0; a < Dim; ++a) {
-    int b;
-    lattice_coordinate(f, x, inv_h, a, b, t[a]);
-    for (int k = 0; k < 4; ++k) off[a][k] = std::clamp(b - 1 + k, 0, f.size[a] - 1) * s;
-    s *= f.size[a];
+  CubicStencil(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
+    std::ptrdiff_t s = 1;
+    for (int a = 0; a < Dim; ++a) {
+      int b;
+      lattice_coordinate(f, x, inv_h, a, b, t[a]);
+      for (int k = 0; k < 4; ++k) off[a][k] = std::clamp(b - 1 + k, 0, f.size[a] - 1) * s;
+      s *= f.size[a];
+    }
   }
+};
+
+template <int Dim>
+inline double interpolate(const CubicStencil<Dim>& st, const Field<Dim>& f) {
   const double* d = f.data.data();
+  const auto& off = st.off;
   auto row = [&](std::ptrdiff_t o) {
-    return monotone_cubic_1d(d[o + off[0][0]], d[o + off[0][1]], d[o + off[0][2]], d[o + off[0][3]], t[0]);
+    return monotone_cubic_1d(d[o + off[0][0]], d[o + off[0][1]], d[o + off[0][2]], d[o + off[0][3]], st.t[0]);
   };
   if constexpr (Dim == 2) {
     double q[4];
     for (int k = 0; k < 4; ++k) q[k] = row(off[1][k]);
-    return monotone_cubic_1d(q[0], q[1], q[2], q[3], t[1]);
+    return monotone_cubic_1d(q[0], q[1], q[2], q[3], st.t[1]);
   } else {
     double r[4];
     for (int m = 0; m < 4; ++m) {
       double q[4];
       for (int k = 0; k < 4; ++k) q[k] = row(off[1][k] + off[2][m]);
-      r[m] = monotone_cubic_1d(q[0], q[1], q[2], q[3], t[1]);
+      r[m] = monotone_cubic_1d(q[0], q[1], q[2], q[3], st.t[1]);
     }
-    return monotone_cubic_1d(r[0], r[1], r[2], r[3], t[2]);
+    return monotone_cubic_1d(r[0], r[1], r[2], r[3], st.t[2]);
   }
+}
+
+template <int Dim>
+inline double sample_cubic(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
+  return interpolate(CubicStencil<Dim>(f, x, inv_h), f);
 }
 
 template <int Dim>

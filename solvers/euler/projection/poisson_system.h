@@ -9,8 +9,15 @@
 //
 // Storage is *padded*: one ghost layer on every side holds zeros, so that stencil loops are
 // branch-free. A link coefficient cp[a][c] couples cell c and c + stride[a]. Vectors of a
-// level are padded too (ghost and solid entries are 0). Coarse multigrid levels reuse the
-// same struct with fractional link weights.
+// level are padded too, and are 0 on every cell without an equation (ghosts, solids,
+// isolated fluid cells): every operation here keeps that invariant. Coarse multigrid levels
+// reuse the same struct with fractional link weights.
+//
+// Unit links (the fine level): every weight is 0 or 1, and a weight is 0 exactly where the
+// neighbour has no equation, whose vector entry is 0 by the invariant. The neighbour sum is
+// then the plain sum of the neighbours' values, the same terms in the same order, so the
+// same bits, without reading the 3 weight arrays: the fine-level sweeps move less than half
+// the memory (they are bandwidth-bound).
 #pragma once
 #include <algorithm>
 #include <array>
@@ -37,6 +44,7 @@ struct PoissonLevel {
   std::vector<int> component;             // connected fluid region, -1 elsewhere
   int components = 0;
   std::ptrdiff_t unknowns = 0;            // cells with an equation
+  bool unit_links = false;                // weights 0/1 as on the fine level (see above)
 
   void allocate(const IVec<Dim>& cells) {
     n = cells;
@@ -135,6 +143,25 @@ struct PoissonLevel {
     }
   };
 
+  // The unit-link stencil: the same sum without weights.
+  struct UnitStencil {
+    std::ptrdiff_t s[Dim];
+    explicit UnitStencil(const PoissonLevel& L) {
+      for (int a = 0; a < Dim; ++a) s[a] = L.stride[a];
+    }
+    double sum(const double* x, std::ptrdiff_t c) const {
+      double t = x[c + 1] + x[c - 1];
+      for (int a = 1; a < Dim; ++a) t += x[c + s[a]] + x[c - s[a]];
+      return t;
+    }
+  };
+  // f(stencil) with the cheapest stencil this level allows.
+  template <class F>
+  void with_stencil(F&& f) const {
+    if (unit_links) f(UnitStencil(*this));
+    else f(Stencil(*this));
+  }
+
   template <class F>
   void for_rows(F&& f) const {
     maybe_parallel_for(rows(), size, [&](std::ptrdiff_t r) { f(r, row_base[static_cast<std::size_t>(r)]); });
@@ -143,11 +170,12 @@ struct PoissonLevel {
   // y = A x
   void apply(const std::vector<double>& x, std::vector<double>& y) const {
     const double* xp = x.data();
-    const Stencil st(*this);
     const double* d = diag.data();
     double* yp = y.data();
-    for_rows([&](std::ptrdiff_t, std::ptrdiff_t b) {
-      for (std::ptrdiff_t c = b; c < b + n[0]; ++c) yp[c] = d[c] * xp[c] - st.sum(xp, c);
+    with_stencil([&](const auto& st) {
+      for_rows([&](std::ptrdiff_t, std::ptrdiff_t b) {
+        for (std::ptrdiff_t c = b; c < b + n[0]; ++c) yp[c] = d[c] > 0 ? d[c] * xp[c] - st.sum(xp, c) : 0.0;
+      });
     });
   }
   // r = b − A x
@@ -156,10 +184,11 @@ struct PoissonLevel {
     const double* bp = b.data();
     const double* d = diag.data();
     double* rp = r.data();
-    const Stencil st(*this);
-    for_rows([&](std::ptrdiff_t, std::ptrdiff_t base) {
-      for (std::ptrdiff_t c = base; c < base + n[0]; ++c)
-        rp[c] = d[c] > 0 ? bp[c] - (d[c] * xp[c] - st.sum(xp, c)) : 0.0;
+    with_stencil([&](const auto& st) {
+      for_rows([&](std::ptrdiff_t, std::ptrdiff_t base) {
+        for (std::ptrdiff_t c = base; c < base + n[0]; ++c)
+          rp[c] = d[c] > 0 ? bp[c] - (d[c] * xp[c] - st.sum(xp, c)) : 0.0;
+      });
     });
   }
   // One (over-)relaxed Gauss–Seidel half sweep on the cells of one colour ((i+j+k) mod 2).
@@ -167,18 +196,19 @@ struct PoissonLevel {
     double* xp = x.data();
     const double* bp = b.data();
     const double* id = inv_diag.data();
-    const Stencil st(*this);
     const bool plain = omega == 1.0;
-    for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
-      const std::ptrdiff_t first = (colour + row_parity[static_cast<std::size_t>(r)]) & 1;
-      if (plain) {
-        for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = id[c] * (bp[c] + st.sum(xp, c));
-      } else {
-        for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) {
-          const double gs = id[c] * (bp[c] + st.sum(xp, c));
-          xp[c] = xp[c] + omega * (gs - xp[c]);
+    with_stencil([&](const auto& st) {
+      for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
+        const std::ptrdiff_t first = (colour + row_parity[static_cast<std::size_t>(r)]) & 1;
+        if (plain) {
+          for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = id[c] * (bp[c] + st.sum(xp, c));
+        } else {
+          for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) {
+            const double gs = id[c] * (bp[c] + st.sum(xp, c));
+            xp[c] = xp[c] + omega * (gs - xp[c]);
+          }
         }
-      }
+      });
     });
   }
   // The first red half sweep from x = 0: red cells only see black neighbours, which are 0, so
@@ -236,6 +266,7 @@ PoissonLevel<Dim> build_fine_level(const IVec<Dim>& n, const std::vector<std::ui
       if (fluid(c + unit<Dim>(a))) L.cp[a][p] = 1.0;
   }
   L.finalize();
+  L.unit_links = true;
   return L;
 }
 
