@@ -49,7 +49,7 @@ void BM_Step3D(benchmark::State& state) {
 BENCHMARK(BM_Step3D)->ArgsProduct({{1, 2}, {36, 64}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
 
 template <int Dim>
-void poisson_benchmark(benchmark::State& state, const std::string& solver) {
+void poisson_benchmark(benchmark::State& state, const std::string& solver, int smoothing = 2) {
   ThreadScope threads(1);
   const int n = static_cast<int>(state.range(0));
   const Scene<Dim> scene = seed_scene<Dim>(IVec<Dim>(n));
@@ -65,6 +65,7 @@ void poisson_benchmark(benchmark::State& state, const std::string& solver) {
   PoissonParams pp;
   pp.solver = solver;
   pp.max_iterations = 20000;
+  pp.smoothing = smoothing;
   auto s = make_poisson_solver<Dim>(pp);
   s->setup(A);
   std::vector<double> x = A.vector();
@@ -83,11 +84,16 @@ void BM_Poisson2D_cg(benchmark::State& s) { poisson_benchmark<2>(s, "cg"); }
 void BM_Poisson2D_sor(benchmark::State& s) { poisson_benchmark<2>(s, "sor"); }
 void BM_Poisson3D_mgpcg(benchmark::State& s) { poisson_benchmark<3>(s, "mgpcg"); }
 void BM_Poisson3D_mic_pcg(benchmark::State& s) { poisson_benchmark<3>(s, "mic_pcg"); }
+// The multigrid smoothing sweeps (before and after the coarse correction) against time.
+void BM_Poisson3D_mgpcg_smoothing(benchmark::State& s) {
+  poisson_benchmark<3>(s, "mgpcg", static_cast<int>(s.range(1)));
+}
 BENCHMARK(BM_Poisson2D_mgpcg)->Arg(64)->Arg(128)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poisson2D_mic_pcg)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poisson2D_cg)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poisson2D_sor)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poisson3D_mgpcg)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poisson3D_mic_pcg)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Poisson3D_mgpcg_smoothing)->ArgsProduct({{64}, {1, 2, 3}})->ArgNames({"n", "sweeps"})->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -72,13 +72,9 @@ void Multigrid<Dim>::build(const PoissonLevel<Dim>& fine, int smoothing) {
   const int L = levels();
   b_.assign(static_cast<std::size_t>(L), {});
   x_.assign(static_cast<std::size_t>(L), {});
-  r_.assign(static_cast<std::size_t>(L), {});
-  for (int l = 0; l < L; ++l) {
-    if (l > 0) {
-      b_[static_cast<std::size_t>(l)] = level(l).vector();
-      x_[static_cast<std::size_t>(l)] = level(l).vector();
-    }
-    r_[static_cast<std::size_t>(l)] = level(l).vector();
+  for (int l = 1; l < L; ++l) {
+    b_[static_cast<std::size_t>(l)] = level(l).vector();
+    x_[static_cast<std::size_t>(l)] = level(l).vector();
   }
 }
 
@@ -98,7 +94,25 @@ template <int Dim>
 struct CellWeights {
   std::ptrdiff_t off[Dim][2];
   double w[Dim][2];
+  bool full = false;  // every ¼ neighbour used: the weights are the constant products below
 };
+
+// The products of the full 1D weights (¾, ¼) over the axes, index bit a = "other" on axis a.
+// They are exact in binary (k/4^Dim), so W·v equals the per-axis product times v in any
+// grouping: the fast path gives the same bits as the general one.
+template <int Dim>
+struct FullWeights {
+  double w[1 << Dim];
+  constexpr FullWeights() : w{} {
+    for (int corner = 0; corner < (1 << Dim); ++corner) {
+      double p = 1.0;
+      for (int a = 0; a < Dim; ++a) p *= (corner >> a) & 1 ? 0.25 : 0.75;
+      w[corner] = p;
+    }
+  }
+};
+template <int Dim>
+inline constexpr FullWeights<Dim> kFullWeights{};
 
 template <int Dim>
 static inline std::ptrdiff_t fine_base(const PoissonLevel<Dim>& F, std::ptrdiff_t r, int* coord) {
@@ -124,8 +138,9 @@ static inline void for_row_weights(const PoissonLevel<Dim>& F, const PoissonLeve
   }
   for (int i = 0; i < F.n[0]; ++i) {
     const std::ptrdiff_t fid = base + i;
-    if (F.diag[fid] <= 0) continue;
+    if (!F.active[static_cast<std::size_t>(fid)]) continue;
     const unsigned m = t.allowed[static_cast<std::size_t>(fid)];
+    cw.full = m == (1u << Dim) - 1u;
     cw.off[0][0] = t.own[0][static_cast<std::size_t>(i)] + 1;
     cw.off[0][1] = t.other[0][static_cast<std::size_t>(i)] + 1;
     for (int a = 0; a < Dim; ++a) {
@@ -142,11 +157,23 @@ static inline void for_row_weights(const PoissonLevel<Dim>& F, const PoissonLeve
 }
 
 template <int Dim>
-void Multigrid<Dim>::restrict_to(int l, const std::vector<double>& fr, std::vector<double>& cb) const {
-  // b_c = Pᵀ r, as a scatter from the fine cells. Fine planes of coarse plane K (last axis)
-  // write to coarse planes K-1..K+1, so planes K ≡ colour (mod 3) are independent; each coarse
-  // value receives its contributions in a fixed order (deterministic for any thread count).
+void Multigrid<Dim>::restrict_residual(int l, const std::vector<double>& fb, const std::vector<double>& fx,
+                                       std::vector<double>& cb) const {
+  // b_c = Pᵀ r with r = b − A x evaluated where it is scattered (the same expression as
+  // PoissonLevel::residual, so the same bits, without writing and re-reading r), as a
+  // scatter from the fine cells. Fine planes of coarse plane K (last axis) write to coarse
+  // planes K-1..K+1, so planes K ≡ colour (mod 3) are independent; each coarse value receives
+  // its contributions in a fixed order (deterministic for any thread count).
   const PoissonLevel<Dim>& F = level(l);
+  F.with_stencil([&](const auto& st) { restrict_with(l, st, fb, fx, cb); });
+}
+
+template <int Dim>
+template <class Stencil>
+void Multigrid<Dim>::restrict_with(int l, const Stencil& st, const std::vector<double>& fb, const std::vector<double>& fx,
+                                   std::vector<double>& cb) const {
+  const PoissonLevel<Dim>& F = level(l);
+  const double* xp = fx.data();
   const PoissonLevel<Dim>& C = level(l + 1);
   const Transfer& t = transfer_[static_cast<std::size_t>(l)];
   std::fill(cb.begin(), cb.end(), 0.0);
@@ -159,7 +186,23 @@ void Multigrid<Dim>::restrict_to(int l, const std::vector<double>& fr, std::vect
       for (int k : t.fine_planes[static_cast<std::size_t>(K)])
         for (std::ptrdiff_t rr = 0; rr < rows_per_plane; ++rr)
           for_row_weights<Dim>(F, C, t, k * rows_per_plane + rr, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
-            const double v = fr[fid];
+            const double v = fb[fid] - (st.diag(fid) * xp[fid] - st.sum(xp, fid));
+            if (cw.full) {
+              // Interior cell: constant weights, same accumulation order as below.
+              const double* W = kFullWeights<Dim>.w;
+              if constexpr (Dim == 2) {
+                for (int b = 0; b < 2; ++b)
+                  for (int a = 0; a < 2; ++a) out[cw.off[1][b] + cw.off[0][a]] += W[2 * b + a] * v;
+              } else {
+                for (int c = 0; c < 2; ++c)
+                  for (int b = 0; b < 2; ++b) {
+                    double* o = out + cw.off[2][c] + cw.off[1][b];
+                    o[cw.off[0][0]] += W[4 * c + 2 * b] * v;
+                    o[cw.off[0][1]] += W[4 * c + 2 * b + 1] * v;
+                  }
+              }
+              return;
+            }
             if constexpr (Dim == 2) {
               for (int b = 0; b < 2; ++b)
                 for (int a = 0; a < 2; ++a) out[cw.off[1][b] + cw.off[0][a]] += cw.w[1][b] * cw.w[0][a] * v;
@@ -189,6 +232,23 @@ void Multigrid<Dim>::prolong_add(int l, const std::vector<double>& cx, std::vect
   maybe_parallel_for(F.rows(), F.size, [&](std::ptrdiff_t r) {
     for_row_weights<Dim>(F, C, t, r, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
       double s = 0.0;
+      if (cw.full) {
+        // Interior cell: constant weights, same summation order as below.
+        const double* W = kFullWeights<Dim>.w;
+        if constexpr (Dim == 2) {
+          for (int b = 0; b < 2; ++b)
+            for (int a = 0; a < 2; ++a) s += W[2 * b + a] * in[cw.off[1][b] + cw.off[0][a]];
+        } else {
+          for (int c = 0; c < 2; ++c)
+            for (int b = 0; b < 2; ++b) {
+              const double* o = in + cw.off[2][c] + cw.off[1][b];
+              s += W[4 * c + 2 * b] * o[cw.off[0][0]];
+              s += W[4 * c + 2 * b + 1] * o[cw.off[0][1]];
+            }
+        }
+        fx[fid] += s;
+        return;
+      }
       if constexpr (Dim == 2) {
         for (int b = 0; b < 2; ++b)
           for (int a = 0; a < 2; ++a) s += cw.w[1][b] * cw.w[0][a] * in[cw.off[1][b] + cw.off[0][a]];
@@ -219,9 +279,7 @@ void Multigrid<Dim>::cycle(int l, const std::vector<double>& b, std::vector<doub
   A.gauss_seidel_red_from_zero(b, x);
   A.gauss_seidel_colour(b, x, 1, 1.0);
   smooth(l, b, x, true, smoothing_ - 1);
-  std::vector<double>& r = r_[static_cast<std::size_t>(l)];
-  A.residual(b, x, r);
-  restrict_to(l, r, b_[static_cast<std::size_t>(l + 1)]);
+  restrict_residual(l, b, x, b_[static_cast<std::size_t>(l + 1)]);
   cycle(l + 1, b_[static_cast<std::size_t>(l + 1)], x_[static_cast<std::size_t>(l + 1)]);
   prolong_add(l, x_[static_cast<std::size_t>(l + 1)], x);
   smooth(l, b, x, false, smoothing_);

@@ -46,14 +46,19 @@ class Multigrid {
 
  private:
   void smooth(int l, const std::vector<double>& b, std::vector<double>& x, bool forward, int sweeps) const;
-  void restrict_to(int l, const std::vector<double>& fine_r, std::vector<double>& coarse_b) const;
+  // coarse_b = R (b − A x) on level l.
+  void restrict_residual(int l, const std::vector<double>& fine_b, const std::vector<double>& fine_x,
+                         std::vector<double>& coarse_b) const;
+  template <class Stencil>
+  void restrict_with(int l, const Stencil& st, const std::vector<double>& fine_b, const std::vector<double>& fine_x,
+                     std::vector<double>& coarse_b) const;
   void prolong_add(int l, const std::vector<double>& coarse_x, std::vector<double>& fine_x) const;
   void cycle(int l, const std::vector<double>& b, std::vector<double>& x);
 
   const PoissonLevel<Dim>* fine_ = nullptr;
   std::vector<PoissonLevel<Dim>> coarse_;
   std::vector<Transfer> transfer_;
-  std::vector<std::vector<double>> b_, x_, r_;  // per level work vectors (index 0 unused for b/x)
+  std::vector<std::vector<double>> b_, x_;  // per level work vectors (index 0 unused)
   int smoothing_ = 2;
 };
 

@@ -45,6 +45,8 @@ struct PoissonLevel {
   int components = 0;
   std::ptrdiff_t unknowns = 0;            // cells with an equation
   bool unit_links = false;                // weights 0/1 as on the fine level (see above)
+  std::vector<std::uint8_t> link_count;   // unit links: diag as a byte (filled by finalize)
+  std::vector<std::uint8_t> active;       // 1 where the cell has an equation (diag > 0)
 
   void allocate(const IVec<Dim>& cells) {
     n = cells;
@@ -57,6 +59,8 @@ struct PoissonLevel {
     size = s;
     diag.assign(static_cast<std::size_t>(size), 0.0);
     inv_diag.assign(static_cast<std::size_t>(size), 0.0);
+    link_count.assign(static_cast<std::size_t>(size), 0);
+    active.assign(static_cast<std::size_t>(size), 0);
     for (int a = 0; a < Dim; ++a) cp[a].assign(static_cast<std::size_t>(size), 0.0);
     const std::ptrdiff_t rows = volume<Dim>(n) / n[0];
     row_base.resize(static_cast<std::size_t>(rows));
@@ -92,6 +96,8 @@ struct PoissonLevel {
         for (int a = 0; a < Dim; ++a) d += cp[a][c] + cp[a][c - stride[a]];
         diag[c] = d;
         inv_diag[c] = d > 0 ? 1.0 / d : 0.0;
+        link_count[c] = static_cast<std::uint8_t>(d);  // exact for unit links (d ≤ 2·Dim)
+        active[c] = d > 0;
         if (d > 0) ++unknowns;
       }
     }
@@ -126,16 +132,20 @@ struct PoissonLevel {
   // Σ_a w (x_{c+s} + x_{c-s}) at c: the off-diagonal part of the stencil.
   double neighbour_sum(const double* x, std::ptrdiff_t c) const { return Stencil(*this).sum(x, c); }
 
-  // The stencil with its arrays hoisted into locals (the hot loops use this).
+  // The stencil with its arrays hoisted into locals (the hot loops use this): the
+  // diagonal, its inverse and the neighbour sum at cell c.
   struct Stencil {
     const double* w[Dim];
     std::ptrdiff_t s[Dim];
-    explicit Stencil(const PoissonLevel& L) {
+    const double *d, *id;
+    explicit Stencil(const PoissonLevel& L) : d(L.diag.data()), id(L.inv_diag.data()) {
       for (int a = 0; a < Dim; ++a) {
         w[a] = L.cp[a].data();
         s[a] = L.stride[a];
       }
     }
+    double diag(std::ptrdiff_t c) const { return d[c]; }
+    double inv_diag(std::ptrdiff_t c) const { return id[c]; }
     double sum(const double* x, std::ptrdiff_t c) const {
       double t = w[0][c] * x[c + 1] + w[0][c - 1] * x[c - 1];
       for (int a = 1; a < Dim; ++a) t += w[a][c] * x[c + s[a]] + w[a][c - s[a]] * x[c - s[a]];
@@ -143,12 +153,23 @@ struct PoissonLevel {
     }
   };
 
-  // The unit-link stencil: the same sum without weights.
+  // The unit-link stencil: the same sum without weights, and the diagonal (the number of
+  // links, ≤ 2·Dim) from one byte per cell through a table holding exactly the values
+  // finalize() computed (k and 1.0/k): a Gauss–Seidel half sweep then reads x, b and a byte
+  // per cell instead of x, b and two more doubles.
   struct UnitStencil {
     std::ptrdiff_t s[Dim];
-    explicit UnitStencil(const PoissonLevel& L) {
+    const std::uint8_t* k;
+    double d_of[2 * Dim + 1], id_of[2 * Dim + 1];
+    explicit UnitStencil(const PoissonLevel& L) : k(L.link_count.data()) {
       for (int a = 0; a < Dim; ++a) s[a] = L.stride[a];
+      for (int j = 0; j <= 2 * Dim; ++j) {
+        d_of[j] = static_cast<double>(j);
+        id_of[j] = j > 0 ? 1.0 / static_cast<double>(j) : 0.0;
+      }
     }
+    double diag(std::ptrdiff_t c) const { return d_of[k[c]]; }
+    double inv_diag(std::ptrdiff_t c) const { return id_of[k[c]]; }
     double sum(const double* x, std::ptrdiff_t c) const {
       double t = x[c + 1] + x[c - 1];
       for (int a = 1; a < Dim; ++a) t += x[c + s[a]] + x[c - s[a]];
@@ -170,11 +191,13 @@ struct PoissonLevel {
   // y = A x
   void apply(const std::vector<double>& x, std::vector<double>& y) const {
     const double* xp = x.data();
-    const double* d = diag.data();
     double* yp = y.data();
     with_stencil([&](const auto& st) {
       for_rows([&](std::ptrdiff_t, std::ptrdiff_t b) {
-        for (std::ptrdiff_t c = b; c < b + n[0]; ++c) yp[c] = d[c] > 0 ? d[c] * xp[c] - st.sum(xp, c) : 0.0;
+        for (std::ptrdiff_t c = b; c < b + n[0]; ++c) {
+          const double d = st.diag(c);
+          yp[c] = d > 0 ? d * xp[c] - st.sum(xp, c) : 0.0;
+        }
       });
     });
   }
@@ -182,12 +205,13 @@ struct PoissonLevel {
   void residual(const std::vector<double>& b, const std::vector<double>& x, std::vector<double>& r) const {
     const double* xp = x.data();
     const double* bp = b.data();
-    const double* d = diag.data();
     double* rp = r.data();
     with_stencil([&](const auto& st) {
       for_rows([&](std::ptrdiff_t, std::ptrdiff_t base) {
-        for (std::ptrdiff_t c = base; c < base + n[0]; ++c)
-          rp[c] = d[c] > 0 ? bp[c] - (d[c] * xp[c] - st.sum(xp, c)) : 0.0;
+        for (std::ptrdiff_t c = base; c < base + n[0]; ++c) {
+          const double d = st.diag(c);
+          rp[c] = d > 0 ? bp[c] - (d * xp[c] - st.sum(xp, c)) : 0.0;
+        }
       });
     });
   }
@@ -195,16 +219,15 @@ struct PoissonLevel {
   void gauss_seidel_colour(const std::vector<double>& b, std::vector<double>& x, int colour, double omega) const {
     double* xp = x.data();
     const double* bp = b.data();
-    const double* id = inv_diag.data();
     const bool plain = omega == 1.0;
     with_stencil([&](const auto& st) {
       for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
         const std::ptrdiff_t first = (colour + row_parity[static_cast<std::size_t>(r)]) & 1;
         if (plain) {
-          for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = id[c] * (bp[c] + st.sum(xp, c));
+          for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = st.inv_diag(c) * (bp[c] + st.sum(xp, c));
         } else {
           for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) {
-            const double gs = id[c] * (bp[c] + st.sum(xp, c));
+            const double gs = st.inv_diag(c) * (bp[c] + st.sum(xp, c));
             xp[c] = xp[c] + omega * (gs - xp[c]);
           }
         }
@@ -217,10 +240,11 @@ struct PoissonLevel {
   void gauss_seidel_red_from_zero(const std::vector<double>& b, std::vector<double>& x) const {
     double* xp = x.data();
     const double* bp = b.data();
-    const double* id = inv_diag.data();
-    for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
-      const std::ptrdiff_t first = row_parity[static_cast<std::size_t>(r)] & 1;
-      for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = id[c] * bp[c];
+    with_stencil([&](const auto& st) {
+      for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
+        const std::ptrdiff_t first = row_parity[static_cast<std::size_t>(r)] & 1;
+        for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = st.inv_diag(c) * bp[c];
+      });
     });
   }
   // Removes the mean of v over each connected region (projects onto the range of A).
