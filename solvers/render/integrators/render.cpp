@@ -25,6 +25,7 @@ void RenderSettings::read(ParamReader& r) {
   r.check("max_depth", depth >= 0, "a depth >= 0");
   whitted.max_depth = path.max_depth = depth;
   r.get("min_weight", whitted.min_weight);
+  r.get("feature_skips", whitted.feature_skips);
   r.check("min_weight", whitted.min_weight >= 0, "a weight >= 0");
   r.get_enum("sampler", path.sampler, {{"cosine", HemisphereSampler::Cosine}, {"uniform", HemisphereSampler::Uniform}});
   r.get("nee", path.nee).get("mis", path.mis);

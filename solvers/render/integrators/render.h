@@ -10,7 +10,7 @@
 //               "nrenderer": SimplePathTracing's jitter ξ ∈ [−1, 1]² around the corner
 //               default: "corner" for ray_cast/whitted, "box" for path (the seed path
 //               variant defaults to "nrenderer")
-//   whitted_variant "exact"|"seed", max_depth (whitted 50, path 4), min_weight 1e-4,
+//   whitted_variant "exact"|"seed", max_depth (whitted 50, path 4), min_weight 1e-4, feature_skips true,
 //   path_variant "default"|"seed", sampler "cosine"|"uniform" (seed: uniform),
 //   nee (seed: false), mis (true), t_min, roulette, roulette_stop_p, roulette_q, roulette_min_depth,
 //   accel "auto"|"bvh"|"none", bvh_min_primitives 8

@@ -135,7 +135,8 @@ Vec3 whitted_radiance(const Scene& scene, const Ray& ray, const WhittedParams& p
   // Skip what the scene does not need: no specular surface and no dielectric → no
   // reflection rays; no dielectric → no refraction rays.
   const SceneFeatures& f = scene.features();
-  Whitted w{scene, p, rng, counts, f.specular || f.dielectric, f.dielectric};
+  const bool all = !p.feature_skips;
+  Whitted w{scene, p, rng, counts, all || f.specular || f.dielectric, all || f.dielectric};
   return w.trace(ray, 0, Vec3(1.0), 1.0);
 }
 
