@@ -48,6 +48,35 @@ void BM_Step3D(benchmark::State& state) {
 }
 BENCHMARK(BM_Step3D)->ArgsProduct({{1, 2}, {36, 64}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
 
+// Each skip of SmokeParams::skips on and off, one thread, 3D 48³ plume after 30 steps:
+// range(0) 0 α = β = 0 (no buoyancy, T unused) with the buoyancy and temperature skips on,
+// 1 the same with them off; 2 no solids with the solid skip on, 3 off. The phase counters
+// show where the time goes; the skipped work does not change the results.
+void BM_Skips3D(benchmark::State& state) {
+  ThreadScope threads(1);
+  const int mode = static_cast<int>(state.range(0));
+  SmokeParams p;
+  if (mode <= 1) p.alpha = p.beta = 0.0;
+  if (mode == 1) p.skips.buoyancy = p.skips.temperature = false;
+  if (mode == 3) p.skips.solids = false;
+  SmokeSolver<3> s(seed_scene<3>(IVec<3>(48), 0.5, /*solids=*/mode <= 1), p);
+  for (int k = 0; k < 30; ++k) s.step();
+  const auto before = s.phase_seconds();
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    s.step();
+    ++steps;
+  }
+  const auto after = s.phase_seconds();
+  for (int ph = 0; ph < kPhaseCount; ++ph)
+    state.counters[std::string(phase_name(ph)) + "_ms"] =
+        1e3 * (after[static_cast<std::size_t>(ph)] - before[static_cast<std::size_t>(ph)]) / static_cast<double>(steps);
+  const char* labels[] = {"alpha=beta=0, skips on", "alpha=beta=0, buoyancy+temperature skips off",
+                          "no solids, skip on", "no solids, skip off"};
+  state.SetLabel(labels[mode]);
+}
+BENCHMARK(BM_Skips3D)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
 template <int Dim>
 void poisson_benchmark(benchmark::State& state, const std::string& solver, int smoothing = 2) {
   ThreadScope threads(1);

@@ -141,6 +141,29 @@ TEST(Smoke, RestrictedScalarAdvectionIsExact) {
   EXPECT_LT(a.last_scalar_cells(), b.last_scalar_cells());
 }
 
+// Every skip of SmokeParams::skips only leaves out work whose result is known: density and
+// velocity are the same bits with the skip on and off (α = β = 0 for the buoyancy and
+// temperature skips, a scene with and one without solids for the solid skip).
+TEST(Smoke, SkippedWorkIsExact) {
+  for (int scene = 0; scene < 3; ++scene) {
+    const Scene<2> sc = seed_scene<2>({40, 40}, 0.5, /*solids=*/scene != 2);
+    SmokeParams on;
+    if (scene == 0) on.alpha = on.beta = 0.0;
+    SmokeParams off = on;
+    off.skips.buoyancy = off.skips.temperature = off.skips.solids = false;
+    SmokeSolver<2> a(sc, on), b(sc, off);
+    for (int k = 0; k < 25; ++k) {
+      a.step();
+      b.step();
+    }
+    EXPECT_EQ(a.grid().density.data, b.grid().density.data) << scene;
+    for (int ax = 0; ax < 2; ++ax) EXPECT_EQ(a.grid().vel[ax].data, b.grid().vel[ax].data) << scene;
+    double mass = 0.0;
+    for (double d : a.grid().density.data) mass += d;
+    EXPECT_GT(mass, 1.0) << scene;  // smoke moved in: the comparison is not of empty grids
+  }
+}
+
 TEST(Smoke, SameBitsForOneAndTwoThreads) {
   for (const std::string solver : {"mgpcg", "seed_jacobi"}) {
     const Scene<3> sc = seed_scene<3>({40, 44, 44});  // > kParallelCells: the loops run in parallel

@@ -21,6 +21,11 @@ void SmokeParams::read(ParamReader& r) {
     advection.read(a);
     a.finish();
   }
+  if (r.has("skips")) {
+    ParamReader k = r.child("skips");
+    k.get("buoyancy", skips.buoyancy).get("temperature", skips.temperature).get("solids", skips.solids);
+    k.finish();
+  }
   if (r.has("projection")) {
     ParamReader pr = r.child("projection");
     projection.poisson.read(pr);
@@ -92,7 +97,7 @@ void SmokeSolver<Dim>::advect_velocity() {
 // and integrated with forward Euler: v += Δt f.
 template <int Dim>
 void SmokeSolver<Dim>::add_buoyancy() {
-  if (p_.alpha == 0 && p_.beta == 0) return;
+  if (p_.skips.buoyancy && p_.alpha == 0 && p_.beta == 0) return;
   constexpr int up = Dim - 1;
   Field<Dim>& v = grid_.vel[up];
   const std::ptrdiff_t s = grid_.density.stride(up);
@@ -123,7 +128,14 @@ void SmokeSolver<Dim>::enforce_walls() {
         u.data[static_cast<std::size_t>(o * s * u.size[a] + in)] = 0.0;
         u.data[static_cast<std::size_t>(o * s * u.size[a] + (u.size[a] - 1) * s + in)] = 0.0;
       }
-    for (std::ptrdiff_t id : solid_faces_[a]) u.data[static_cast<std::size_t>(id)] = 0.0;
+    if (p_.skips.solids) {
+      for (std::ptrdiff_t id : solid_faces_[a]) u.data[static_cast<std::size_t>(id)] = 0.0;
+    } else {  // the naive route: test every interior face against the mask
+      for (std::ptrdiff_t id = 0; id < u.count(); ++id) {
+        const IVec<Dim> f = u.coord(id);
+        if (f[a] > 0 && f[a] < grid_.n[a] && grid_.boundary_face(a, f)) u.data[static_cast<std::size_t>(id)] = 0.0;
+      }
+    }
   }
   for (const SmokeSource<Dim>& src : sources_)
     for (int a = 0; a < Dim; ++a) grid_.vel[a](src.cell) = src.velocity[a];
@@ -165,7 +177,7 @@ void SmokeSolver<Dim>::advect_scalars() {
   scalar_cells_ = 1;
   for (int a = 0; a < Dim; ++a) scalar_cells_ *= std::max(0, box.hi[a] - box.lo[a]);
   // Density and temperature share their departure points: one back-trace for both.
-  const bool temp = p_.beta != 0;
+  const bool temp = p_.beta != 0 || !p_.skips.temperature;
   scratch_ = grid_.density;
   if (temp) scratch_t_ = grid_.temperature;
   const Field<Dim>* src[2] = {&grid_.density, &grid_.temperature};
@@ -175,9 +187,15 @@ void SmokeSolver<Dim>::advect_scalars() {
   if (temp) grid_.temperature.data.swap(scratch_t_.data);
   // Solid cells hold no smoke (departure points can fall next to them, never inside the
   // flow's domain of dependence; the values there are not part of the fluid).
-  for (std::ptrdiff_t id : solid_cells_) {
+  auto clear_cell = [&](std::ptrdiff_t id) {
     grid_.density.data[static_cast<std::size_t>(id)] = 0.0;
     grid_.temperature.data[static_cast<std::size_t>(id)] = p_.ambient_temperature;
+  };
+  if (p_.skips.solids) {
+    for (std::ptrdiff_t id : solid_cells_) clear_cell(id);
+  } else {
+    for (std::ptrdiff_t id = 0; id < grid_.cell_count(); ++id)
+      if (grid_.solid[static_cast<std::size_t>(id)]) clear_cell(id);
   }
 }
 

@@ -24,8 +24,14 @@
 //   max_speed             1e4    a face speed above this (or NaN) is a blow-up
 //   projection            the ProjectionParams keys: solver ("mgpcg"), tolerance (1e-6),
 //                         max_iterations, omega, smoothing, compatible_rhs (true)
-// Skipped work: buoyancy when α = β = 0; temperature advection when β = 0; the solid-face
-// loop when the scene has no solids.
+//   skips                 {"buoyancy": true, "temperature": true, "solids": true}: skip the
+//                         buoyancy phase when α = β = 0; temperature advection when β = 0 (T
+//                         then only feeds buoyancy); the solid bookkeeping without solids
+//                         (solid faces and cells are listed once, so a scene without solids
+//                         loops over nothing). false does the work anyway, by the naive
+//                         route (every face and cell tested against the mask each step), so
+//                         the benchmark can measure what each skip saves; results are equal.
+// Skipped work is exact: it only leaves out operations whose result is known.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -36,6 +42,12 @@
 #include "euler/smoke/scene.h"
 
 namespace lumiflow::euler {
+
+struct SkipParams {
+  bool buoyancy = true;
+  bool temperature = true;
+  bool solids = true;
+};
 
 struct SmokeParams {
   double dt = 0.01;
@@ -48,6 +60,7 @@ struct SmokeParams {
   bool restrict_scalars = true;
   double max_speed = 1e4;
   ProjectionParams projection;
+  SkipParams skips;
 
   void read(ParamReader& r);  // reads the keys above (not finish(): callers add their own)
 };
