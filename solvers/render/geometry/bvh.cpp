@@ -74,8 +74,8 @@ struct Builder {
       const double cost = cnt * acc.surface_area() + right_cost[static_cast<std::size_t>(b + 1)];
       if (cnt > 0 && cnt < n && cost < best_cost) { best_cost = cost; best = b; }
     }
-    // Cost model: traversal 1 + Σ (area ratio × count); a leaf costs n.
-    const double split_cost = 1.0 + best_cost / box.surface_area();
+    // Cost model: traversal + Σ (area ratio × count) intersections; a leaf costs n.
+    const double split_cost = params.traversal_cost + best_cost / box.surface_area();
     if (best < 0 || (split_cost >= n && n <= 16)) return make_leaf(begin, end, box);
 
     // Step 3: partition around the chosen bin boundary and recurse.
