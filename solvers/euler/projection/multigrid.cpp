@@ -94,25 +94,9 @@ template <int Dim>
 struct CellWeights {
   std::ptrdiff_t off[Dim][2];
   double w[Dim][2];
-  bool full = false;  // every ¼ neighbour used: the weights are the constant products below
+  bool full = false;  // every ¼ neighbour used (an interior cell)
 };
 
-// The products of the full 1D weights (¾, ¼) over the axes, index bit a = "other" on axis a.
-// They are exact in binary (k/4^Dim), so W·v equals the per-axis product times v in any
-// grouping: the fast path gives the same bits as the general one.
-template <int Dim>
-struct FullWeights {
-  double w[1 << Dim];
-  constexpr FullWeights() : w{} {
-    for (int corner = 0; corner < (1 << Dim); ++corner) {
-      double p = 1.0;
-      for (int a = 0; a < Dim; ++a) p *= (corner >> a) & 1 ? 0.25 : 0.75;
-      w[corner] = p;
-    }
-  }
-};
-template <int Dim>
-inline constexpr FullWeights<Dim> kFullWeights{};
 
 template <int Dim>
 static inline std::ptrdiff_t fine_base(const PoissonLevel<Dim>& F, std::ptrdiff_t r, int* coord) {
@@ -124,20 +108,50 @@ static inline std::ptrdiff_t fine_base(const PoissonLevel<Dim>& F, std::ptrdiff_
   return F.row_base[static_cast<std::size_t>(r)];
 }
 
+// One fine row's view of the coarse grid: its padded base index, and per axis a ≥ 1 the
+// padded offsets of its own and its ¼-neighbour coarse rows. `separable` says that the row's
+// interior cells (all ¼ neighbours linked) can be handled separably: the ¼ row exists on
+// every axis a ≥ 1 and the coarse row fits the stack buffer.
+template <int Dim>
+struct RowContext {
+  static constexpr int kMaxCoarseRow = 1040;  // padded coarse cells per row for the buffer
+  std::ptrdiff_t base = 0;
+  std::ptrdiff_t row_off[2][2] = {{0, 0}, {0, 0}};  // (axis 1, axis 2) × (own, other)
+  bool separable = false;
+  // The 2^(Dim−1) coarse rows (axes ≥ 1 own/other) and their full weights.
+  std::ptrdiff_t corner_off[1 << (Dim - 1)];
+  double corner_w[1 << (Dim - 1)];
+
+  RowContext(const PoissonLevel<Dim>& F, const PoissonLevel<Dim>& C, const typename Multigrid<Dim>::Transfer& t,
+             std::ptrdiff_t r) {
+    int rc[Dim];
+    base = fine_base(F, r, rc);
+    separable = C.np[0] <= kMaxCoarseRow;
+    for (int a = 1; a < Dim; ++a) {
+      const int own = t.own[a][static_cast<std::size_t>(rc[a])], other = t.other[a][static_cast<std::size_t>(rc[a])];
+      row_off[a - 1][0] = (own + 1) * C.stride[a];
+      row_off[a - 1][1] = (other + 1) * C.stride[a];
+      separable = separable && other != own;
+    }
+    for (int k = 0; k < (1 << (Dim - 1)); ++k) {
+      corner_off[k] = 0;
+      corner_w[k] = 1.0;
+      for (int a = 1; a < Dim; ++a) {
+        const int side = (k >> (a - 1)) & 1;
+        corner_off[k] += row_off[a - 1][side];
+        corner_w[k] *= side ? 0.25 : 0.75;
+      }
+    }
+  }
+};
+
 // Visits every fine cell of one fine row with its weights: f(fine padded index, weights).
 template <int Dim, class Fn>
-static inline void for_row_weights(const PoissonLevel<Dim>& F, const PoissonLevel<Dim>& C,
-                                   const typename Multigrid<Dim>::Transfer& t, std::ptrdiff_t r, Fn&& f) {
-  int rc[Dim];
-  const std::ptrdiff_t base = fine_base(F, r, rc);
+static inline void for_row_weights(const PoissonLevel<Dim>& F, const typename Multigrid<Dim>::Transfer& t,
+                                   const RowContext<Dim>& row, Fn&& f) {
   CellWeights<Dim> cw;
-  std::ptrdiff_t row_off[2][2] = {{0, 0}, {0, 0}};  // (axis 1, axis 2) offsets of own/other
-  for (int a = 1; a < Dim; ++a) {
-    row_off[a - 1][0] = (t.own[a][static_cast<std::size_t>(rc[a])] + 1) * C.stride[a];
-    row_off[a - 1][1] = (t.other[a][static_cast<std::size_t>(rc[a])] + 1) * C.stride[a];
-  }
   for (int i = 0; i < F.n[0]; ++i) {
-    const std::ptrdiff_t fid = base + i;
+    const std::ptrdiff_t fid = row.base + i;
     if (!F.active[static_cast<std::size_t>(fid)]) continue;
     const unsigned m = t.allowed[static_cast<std::size_t>(fid)];
     cw.full = m == (1u << Dim) - 1u;
@@ -145,8 +159,8 @@ static inline void for_row_weights(const PoissonLevel<Dim>& F, const PoissonLeve
     cw.off[0][1] = t.other[0][static_cast<std::size_t>(i)] + 1;
     for (int a = 0; a < Dim; ++a) {
       if (a > 0) {
-        cw.off[a][0] = row_off[a - 1][0];
-        cw.off[a][1] = row_off[a - 1][1];
+        cw.off[a][0] = row.row_off[a - 1][0];
+        cw.off[a][1] = row.row_off[a - 1][1];
       }
       const bool use = (m >> a) & 1u;
       cw.w[a][0] = use ? 0.75 : 1.0;
@@ -184,23 +198,18 @@ void Multigrid<Dim>::restrict_with(int l, const Stencil& st, const std::vector<d
     maybe_parallel_for(planes, F.size / 3, [&](std::ptrdiff_t q) {
       const int K = colour + 3 * static_cast<int>(q);
       for (int k : t.fine_planes[static_cast<std::size_t>(K)])
-        for (std::ptrdiff_t rr = 0; rr < rows_per_plane; ++rr)
-          for_row_weights<Dim>(F, C, t, k * rows_per_plane + rr, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
+        for (std::ptrdiff_t rr = 0; rr < rows_per_plane; ++rr) {
+          const RowContext<Dim> row(F, C, t, k * rows_per_plane + rr);
+          // Interior cells are restricted separably: along x into the row buffer T, then T
+          // into the 2^(Dim−1) coarse rows with their full weights; the others scatter their
+          // 2^Dim weighted values directly.
+          double T[RowContext<Dim>::kMaxCoarseRow];
+          if (row.separable) std::fill(T, T + C.np[0], 0.0);
+          for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
             const double v = fb[fid] - (st.diag(fid) * xp[fid] - st.sum(xp, fid));
-            if (cw.full) {
-              // Interior cell: constant weights, same accumulation order as below.
-              const double* W = kFullWeights<Dim>.w;
-              if constexpr (Dim == 2) {
-                for (int b = 0; b < 2; ++b)
-                  for (int a = 0; a < 2; ++a) out[cw.off[1][b] + cw.off[0][a]] += W[2 * b + a] * v;
-              } else {
-                for (int c = 0; c < 2; ++c)
-                  for (int b = 0; b < 2; ++b) {
-                    double* o = out + cw.off[2][c] + cw.off[1][b];
-                    o[cw.off[0][0]] += W[4 * c + 2 * b] * v;
-                    o[cw.off[0][1]] += W[4 * c + 2 * b + 1] * v;
-                  }
-              }
+            if (cw.full && row.separable) {
+              T[cw.off[0][0]] += 0.75 * v;
+              T[cw.off[0][1]] += 0.25 * v;
               return;
             }
             if constexpr (Dim == 2) {
@@ -215,6 +224,13 @@ void Multigrid<Dim>::restrict_with(int l, const Stencil& st, const std::vector<d
                 }
             }
           });
+          if (row.separable)
+            for (int corner = 0; corner < (1 << (Dim - 1)); ++corner) {
+              double* o = out + row.corner_off[corner];
+              const double w = row.corner_w[corner];
+              for (std::ptrdiff_t I = 0; I < C.np[0]; ++I) o[I] += w * T[I];
+            }
+        }
     });
   }
   C.for_rows([&](std::ptrdiff_t, std::ptrdiff_t base) {
@@ -230,25 +246,24 @@ void Multigrid<Dim>::prolong_add(int l, const std::vector<double>& cx, std::vect
   const Transfer& t = transfer_[static_cast<std::size_t>(l)];
   const double* in = cx.data();
   maybe_parallel_for(F.rows(), F.size, [&](std::ptrdiff_t r) {
-    for_row_weights<Dim>(F, C, t, r, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
-      double s = 0.0;
-      if (cw.full) {
-        // Interior cell: constant weights, same summation order as below.
-        const double* W = kFullWeights<Dim>.w;
-        if constexpr (Dim == 2) {
-          for (int b = 0; b < 2; ++b)
-            for (int a = 0; a < 2; ++a) s += W[2 * b + a] * in[cw.off[1][b] + cw.off[0][a]];
-        } else {
-          for (int c = 0; c < 2; ++c)
-            for (int b = 0; b < 2; ++b) {
-              const double* o = in + cw.off[2][c] + cw.off[1][b];
-              s += W[4 * c + 2 * b] * o[cw.off[0][0]];
-              s += W[4 * c + 2 * b + 1] * o[cw.off[0][1]];
-            }
-        }
-        fx[fid] += s;
+    const RowContext<Dim> row(F, C, t, r);
+    // Interior cells are interpolated separably: the 2^(Dim−1) coarse rows are first
+    // combined with their full weights into R, then each cell takes ¾ R[own] + ¼ R[other].
+    double R[RowContext<Dim>::kMaxCoarseRow];
+    if (row.separable) {
+      std::fill(R, R + C.np[0], 0.0);
+      for (int corner = 0; corner < (1 << (Dim - 1)); ++corner) {
+        const double* o = in + row.corner_off[corner];
+        const double w = row.corner_w[corner];
+        for (std::ptrdiff_t I = 0; I < C.np[0]; ++I) R[I] += w * o[I];
+      }
+    }
+    for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
+      if (cw.full && row.separable) {
+        fx[fid] += 0.75 * R[cw.off[0][0]] + 0.25 * R[cw.off[0][1]];
         return;
       }
+      double s = 0.0;
       if constexpr (Dim == 2) {
         for (int b = 0; b < 2; ++b)
           for (int a = 0; a < 2; ++a) s += cw.w[1][b] * cw.w[0][a] * in[cw.off[1][b] + cw.off[0][a]];
