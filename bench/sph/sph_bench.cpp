@@ -1,7 +1,10 @@
 // SPH speed: neighbour search (grid build + query, radius 2 × spacing, regular 3D block) for
 // 27k and 104k particles, and WCSPH steps of the seed's 2D block (6,400), its 3D two blocks
 // (27,648) and 3D dam breaks with wall particles (6,750 and 99,846), per phase, for 1 and 2
-// threads; the seed 2D block also without viscosity (the ∇²W pass skipped).
+// threads; the seed 2D block also without viscosity (the ∇²W pass skipped); the 3D scenes
+// also with the particles renumbered every 20 steps (reorder_every), by cells in Z-order or in
+// the grid's order, and the 100k dam break also from a random particle order (what a long run
+// without renumbering comes to).
 // Neighbour pairs are deterministic counters; phase times are seconds per step. Every step
 // benchmark runs a fixed number of steps after 20 warm-up steps (the same work each time:
 // for the seed scenes, the fall before the impact).
@@ -9,8 +12,12 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <memory>
+
 #include "core/blowup.h"
 #include "core/parallel.h"
+#include "core/rng.h"
 #include "sph/neighbors/uniform_grid.h"
 #include "sph/wcsph/wcsph.h"
 
@@ -39,7 +46,7 @@ void BM_NeighborSearch(benchmark::State& state) {
   for (auto _ : state) {
     grid.build(p.data(), p.size(), Vec3(0.0), Vec3(n * s), r);
     find_neighbors(grid, p.data(), p.size(), r, true, nl);
-    benchmark::DoNotOptimize(nl.index.data());
+    benchmark::DoNotOptimize(nl.row(0).begin());
   }
   state.counters["particles"] = static_cast<double>(p.size());
   state.counters["pairs"] = static_cast<double>(nl.pairs());
@@ -93,10 +100,34 @@ WcsphParams dambreak3d() {
   return p;
 }
 
+// Arg of the step benchmarks: threads. `reorder_every`: the Z-order renumbering (0 = off);
+// `scrambled`: the particles start in a random order (Fisher–Yates with a counter-seeded
+// stream), the order a long run reaches when particles mix and are never renumbered.
 template <int Dim>
-void run_steps(benchmark::State& state, const WcsphParams& params) {
+void run_steps(benchmark::State& state, WcsphParams params, int reorder_every = 0, bool scrambled = false,
+               ReorderOrder order = ReorderOrder::Morton) {
   ThreadScope threads(static_cast<int>(state.range(0)));
-  Wcsph<Dim> s(params, 1);
+  params.reorder_every = reorder_every;
+  params.reorder_order = order;
+  std::unique_ptr<Wcsph<Dim>> sp;
+  if (!scrambled) {
+    sp = std::make_unique<Wcsph<Dim>>(params, 1);
+  } else {
+    std::vector<Vec<Dim>> x, v;
+    {
+      const Wcsph<Dim> s0(params, 1);
+      x = s0.fluid().x;
+      v = s0.fluid().v;
+    }
+    for (std::size_t i = x.size(); i > 1; --i) {
+      Rng rng(5, {i});
+      const std::size_t j = std::min(i - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(i)));
+      std::swap(x[i - 1], x[j]);
+      std::swap(v[i - 1], v[j]);
+    }
+    sp = std::make_unique<Wcsph<Dim>>(params, std::move(x), std::move(v));
+  }
+  Wcsph<Dim>& s = *sp;
   for (int k = 0; k < 20; ++k) s.step();  // leave the initial lattice
   const auto before = s.phase_seconds();
   const std::int64_t steps0 = s.steps();
@@ -132,7 +163,7 @@ void BM_WcsphStepSeed2DNoViscosity(benchmark::State& state) {
 void BM_WcsphStepSeed3D(benchmark::State& state) { run_steps<3>(state, seed3d()); }
 void BM_WcsphStepDamBreak3D(benchmark::State& state) { run_steps<3>(state, dambreak3d()); }
 // ~100k particles: a = 0.8 m, depth 0.5 m, spacing 0.0185: 43 × 86 × 27 = 99,846 fluid particles.
-void BM_WcsphStepDamBreak3D100k(benchmark::State& state) {
+WcsphParams dambreak3d_100k() {
   WcsphParams p = dambreak3d();
   p.spacing = 0.0185;
   p.h = 2 * p.spacing;
@@ -141,12 +172,41 @@ void BM_WcsphStepDamBreak3D100k(benchmark::State& state) {
   p.tank_height = 1.8;
   p.tank_depth = 0.5;
   p.sound_speed = 55.0;
-  run_steps<3>(state, p);
+  return p;
+}
+void BM_WcsphStepDamBreak3D100k(benchmark::State& state) { run_steps<3>(state, dambreak3d_100k()); }
+// Renumbering every 20 steps (reorder_every = 20; other bits than without), the cells in
+// Z-order (ZOrder) or in the grid's x-fastest order (CellOrder).
+constexpr ReorderOrder kCells = ReorderOrder::Cells;
+void BM_WcsphStepSeed3DZOrder(benchmark::State& state) { run_steps<3>(state, seed3d(), 20); }
+void BM_WcsphStepSeed3DCellOrder(benchmark::State& state) { run_steps<3>(state, seed3d(), 20, false, kCells); }
+void BM_WcsphStepDamBreak3DZOrder(benchmark::State& state) { run_steps<3>(state, dambreak3d(), 20); }
+void BM_WcsphStepDamBreak3DCellOrder(benchmark::State& state) { run_steps<3>(state, dambreak3d(), 20, false, kCells); }
+void BM_WcsphStepDamBreak3D100kZOrder(benchmark::State& state) { run_steps<3>(state, dambreak3d_100k(), 20); }
+void BM_WcsphStepDamBreak3D100kCellOrder(benchmark::State& state) {
+  run_steps<3>(state, dambreak3d_100k(), 20, false, kCells);
+}
+// The 100k dam break from a random particle order, without and with the renumbering.
+void BM_WcsphStepDamBreak3D100kScrambled(benchmark::State& state) { run_steps<3>(state, dambreak3d_100k(), 0, true); }
+void BM_WcsphStepDamBreak3D100kScrambledZOrder(benchmark::State& state) {
+  run_steps<3>(state, dambreak3d_100k(), 20, true);
+}
+void BM_WcsphStepDamBreak3D100kScrambledCellOrder(benchmark::State& state) {
+  run_steps<3>(state, dambreak3d_100k(), 20, true, kCells);
 }
 BENCHMARK(BM_WcsphStepSeed2D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
 BENCHMARK(BM_WcsphStepSeed2DNoViscosity)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
 BENCHMARK(BM_WcsphStepSeed3D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
 BENCHMARK(BM_WcsphStepDamBreak3D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
 BENCHMARK(BM_WcsphStepDamBreak3D100k)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepSeed3DZOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepSeed3DCellOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3DZOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3DCellOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3D100kZOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepDamBreak3D100kCellOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepDamBreak3D100kScrambled)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepDamBreak3D100kScrambledZOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepDamBreak3D100kScrambledCellOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
 
 }  // namespace

@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-PHASES = ["neighbours", "density", "pressure", "accelerations", "integrate", "walls", "checks"]
+PHASES = ["neighbours", "density", "pressure", "accelerations", "integrate"]  # integrate includes walls and checks
 
 
 def build(ctx):

@@ -49,6 +49,8 @@ TEST(SphParams, RejectsBadValues) {
   expect_error({{"blocks", {{{"lo", {-3.0, -0.5}}, {"hi", {0.0, 0.5}}}}}}, "blocks", "inside the container");
   expect_error({{"dam_a", 1.0}, {"tank_length", 4.0}, {"tank_height", 3.0}}, "tank_length", "at least 6 dam_a");
   expect_error({{"walls", "sticky"}}, "walls", "expected one of");
+  expect_error({{"reorder_every", -1}}, "reorder_every", "non-negative number of steps");
+  expect_error({{"reorder_order", "hilbert"}}, "reorder_order", "expected one of");
   EXPECT_THROW(read({{"stifness", 70.0}}), ParamError);  // typo
 }
 

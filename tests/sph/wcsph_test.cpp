@@ -157,6 +157,41 @@ TEST(Wcsph, SameBitsForOneAndTwoThreads) {
   EXPECT_NE(Wcsph<2>(p, 42).fluid().x, Wcsph<2>(p, 43).fluid().x);
 }
 
+// The renumbering by cells (reorder_every, Z-order and grid order): the same bits for 1 and 2
+// threads, the same physics as without it (each particle, found by its id, within round-off
+// that the changed summation order lets grow over 30 steps), and the particles really
+// renumbered.
+TEST(Wcsph, RenumberingKeepsThreadBitsAndPhysics) {
+  auto run = [](int threads, int reorder_every, ReorderOrder order) {
+    ThreadScope scope(threads);
+    WcsphParams p;
+    p.blocks = {{{-0.7, -0.7}, {0.7, 0.7}, {0.5, -1.0}}};
+    p.jitter = 1.0;
+    p.reorder_every = reorder_every;
+    p.reorder_order = order;
+    Wcsph<2> s(p, 42);
+    for (int k = 0; k < 30; ++k) s.step();
+    return s.fluid();
+  };
+  const ParticleSet<2> plain = run(1, 0, ReorderOrder::Morton);
+  for (ReorderOrder order : {ReorderOrder::Morton, ReorderOrder::Cells}) {
+    const ParticleSet<2> one = run(1, 7, order), two = run(2, 7, order);
+    EXPECT_EQ(one.x, two.x);
+    EXPECT_EQ(one.v, two.v);
+    EXPECT_EQ(one.id, two.id);
+    std::size_t moved = 0;
+    double worst = 0;
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      moved += one.id[k] != k;
+      worst = std::max(worst, length(one.x[k] - plain.x[one.id[k]]));
+    }
+    EXPECT_GT(moved, one.size() / 2);
+    EXPECT_LT(worst, 1e-9);
+    std::printf("renumbering (%s): %zu of %zu particles renumbered, largest position difference %.2e m\n",
+                order == ReorderOrder::Morton ? "morton" : "cells", moved, one.size(), worst);
+  }
+}
+
 // The seed author's first attempt used the 3D constants in 2D: the density comes out ~31×
 // too high, the Tait pressure (ρ/ρ0)^7 explodes, and the run must stop with a BlowUpError.
 TEST(Wcsph, ThreeDConstantsInTwoDBlowUpAndAreDetected) {

@@ -73,61 +73,69 @@ class Kernel {
   double h() const { return h_; }
   double sigma() const { return sigma_; }
 
+  // The evaluations are forced inline and compute q = r/h only in the kernels that use it:
+  // they run once per neighbour pair, and the division is as dear as the rest of poly6 or
+  // spiky (the results are the same either way).
+
   // W(r).
-  double value(double r) const {
+  [[gnu::always_inline]] double value(double r) const {
     if (r >= h_) return 0.0;
-    const double q = r / h_;
     switch (kind_) {
       case KernelKind::Poly6: { const double d = h2_ - r * r; return sigma_ * d * d * d; }
       case KernelKind::Spiky: { const double d = h_ - r; return sigma_ * d * d * d; }
-      case KernelKind::Viscosity:
+      case KernelKind::Viscosity: {
+        const double q = r / h_;
         if constexpr (Dim == 3) {
           return sigma_ * h_ * h_ * h_ / 6.0 * (-q * q * q / 2.0 + q * q + 1.0 / (2.0 * q) - 1.0);
         } else {
           const double h3 = h_ * h_ * h_;
           return sigma_ * (h_ * r * r / 4.0 - r * r * r / 9.0 - 5.0 * h3 / 36.0 - h3 / 6.0 * std::log(q));
         }
-      case KernelKind::CubicSpline:
+      }
+      case KernelKind::CubicSpline: {
+        const double q = r / h_;
         if (q <= 0.5) return sigma_ * (6.0 * (q * q * q - q * q) + 1.0);
         else { const double d = 1.0 - q; return sigma_ * 2.0 * d * d * d; }
-      case KernelKind::WendlandC2: { const double d = 1.0 - q; return sigma_ * d * d * d * d * (1.0 + 4.0 * q); }
+      }
+      case KernelKind::WendlandC2: { const double q = r / h_; const double d = 1.0 - q; return sigma_ * d * d * d * d * (1.0 + 4.0 * q); }
     }
     return 0.0;
   }
 
   // dW/dr.
-  double derivative(double r) const {
+  [[gnu::always_inline]] double derivative(double r) const {
     if (r >= h_) return 0.0;
-    const double q = r / h_;
     switch (kind_) {
       case KernelKind::Poly6: { const double d = h2_ - r * r; return -6.0 * sigma_ * r * d * d; }
       case KernelKind::Spiky: { const double d = h_ - r; return -3.0 * sigma_ * d * d; }
       case KernelKind::Viscosity:
         if constexpr (Dim == 3) {
+          const double q = r / h_;
           return sigma_ * h_ * h_ / 6.0 * (-1.5 * q * q + 2.0 * q - 1.0 / (2.0 * q * q));
         } else {
           const double h3 = h_ * h_ * h_;
           return sigma_ * (h_ * r / 2.0 - r * r / 3.0 - h3 / (6.0 * r));
         }
-      case KernelKind::CubicSpline:
+      case KernelKind::CubicSpline: {
+        const double q = r / h_;
         if (q <= 0.5) return sigma_ / h_ * (18.0 * q * q - 12.0 * q);
         else { const double d = 1.0 - q; return -6.0 * sigma_ / h_ * d * d; }
-      case KernelKind::WendlandC2: { const double d = 1.0 - q; return -20.0 * sigma_ / h_ * q * d * d * d; }
+      }
+      case KernelKind::WendlandC2: { const double q = r / h_; const double d = 1.0 - q; return -20.0 * sigma_ / h_ * q * d * d * d; }
     }
     return 0.0;
   }
 
   // ∇W(r⃗) = r⃗/r dW/dr; zero at r = 0 (every kernel here is symmetric).
-  Vec<Dim> gradient(const Vec<Dim>& rij, double r) const {
+  [[gnu::always_inline]] Vec<Dim> gradient(const Vec<Dim>& rij, double r) const {
     if (r <= 0.0 || r >= h_) return Vec<Dim>{};
     return rij * (derivative(r) / r);
   }
 
   // ∇²W(r) = W'' + (d − 1) W'/r, closed forms; r > 0 (the self pair is never needed).
-  double laplacian(double r) const {
+  [[gnu::always_inline]] double laplacian(double r) const {
     if (r >= h_) return 0.0;
     constexpr double dm1 = Dim - 1;
-    const double q = r / h_;
     switch (kind_) {
       case KernelKind::Poly6: {
         const double d = h2_ - r * r;
@@ -138,10 +146,13 @@ class Kernel {
         return 6.0 * sigma_ * d - dm1 * 3.0 * sigma_ * d * d / r;
       }
       case KernelKind::Viscosity: return sigma_ * (h_ - r);
-      case KernelKind::CubicSpline:
+      case KernelKind::CubicSpline: {
+        const double q = r / h_;
         if (q <= 0.5) return sigma_ / (h_ * h_) * ((36.0 * q - 12.0) + dm1 * (18.0 * q - 12.0));
         else { const double d = 1.0 - q; return sigma_ / (h_ * h_) * (12.0 * d - dm1 * 6.0 * d * d / q); }
+      }
       case KernelKind::WendlandC2: {
+        const double q = r / h_;
         const double d = 1.0 - q;
         return -20.0 * sigma_ / (h_ * h_) * d * d * ((1.0 - 4.0 * q) + dm1 * d);
       }

@@ -9,10 +9,22 @@
 // the search exact (clamping never separates two points closer than one cell) and only
 // costs speed when many points are outside.
 //
-// find_neighbors() builds one neighbour list per step (compressed rows, j ≠ i when the
-// query set is the grid's own set), shared by the density and the force passes. The list
-// of each particle is in a fixed order (cell rows, then the stable sort order within a cell),
-// independent of the thread count.
+// find_neighbors() builds one neighbour list per step (rows stored per chunk of queries,
+// j ≠ i when the query set is the grid's own set), shared by the density and the force
+// passes. The row of each query lists its neighbours in ascending (cell index of j, j): cell
+// rows in z, y order, the cells of a row in x order, the stable sort order (ascending j)
+// within a cell. That order fixes the summation order of every pass over the rows, so it is
+// part of the results: it is independent of the thread count and of the cells a query skips.
+//
+// Speed (BM_NeighborSearch in bench/sph, 27k particles: 8.9 → 4.1 ms on one thread): a query
+// skips the cells of its 3^Dim block whose box is farther than the radius from the query
+// point (a quarter of the candidates of a regular 3D block with cell = radius, a tenth in
+// 2D); it tests the candidates two at a time on coordinates stored per axis in sorted order
+// and appends the hits without branches; the cell of a point is found without std::floor (a
+// library call on baseline x86-64); each thread fills the rows of whole chunks into the
+// chunk's own buffer, so nothing is copied afterwards. The counting sort and the bounding box
+// run in one parallel region: each thread histograms and scatters its slice of the particles
+// (the slice-ordered cursors make the result the unique stable order for any thread count).
 #pragma once
 #include <algorithm>
 #include <array>
@@ -20,92 +32,242 @@
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/parallel.h"
-#include "sph/particles/particle_loops.h"
 #include "core/vec.h"
+#include "sph/particles/particle_loops.h"
 
 namespace lumiflow::sph {
 
 template <int Dim>
 class UniformGrid {
+  static_assert(Dim == 2 || Dim == 3, "the grid scans 3^(Dim−1) rows, written for 2D and 3D");
+
  public:
+  static constexpr int kMaxRanges = Dim == 2 ? 3 : 9;
+  using Range = std::pair<std::uint32_t, std::uint32_t>;
+  using Ranges = std::array<Range, kMaxRanges>;
+
   // Rebuilds the grid over points x[0..n) in the box [lo, hi] with the given cell size.
   void build(const Vec<Dim>* x, std::size_t n, const Vec<Dim>& lo, const Vec<Dim>& hi, double cell_size) {
-    lo_ = lo;
-    inv_cell_ = 1.0 / cell_size;
-    std::size_t cells = 1;
-    for (int a = 0; a < Dim; ++a) {
-      dims_[a] = std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) * inv_cell_)));
-      cells *= static_cast<std::size_t>(dims_[a]);
-    }
-    cell_of_.resize(n);
-    for_each_particle(static_cast<std::ptrdiff_t>(n), [&](std::ptrdiff_t i) {
-      cell_of_[static_cast<std::size_t>(i)] = cell_index(cell_coords(x[i]));
-    });
-    // Counting sort: histogram, exclusive prefix sum, stable scatter.
-    cell_start_.assign(cells + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
-    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-    sorted_.resize(n);
-    sorted_x_.resize(n);
-    cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t slot = cursor_[cell_of_[i]]++;
-      sorted_[slot] = static_cast<std::uint32_t>(i);
-      sorted_x_[slot] = x[i];
-    }
+    build_impl(x, n, lo, hi, cell_size, false);
+  }
+  // The same over the points' bounding box clipped to [lo, hi] (computed in the same
+  // parallel region), so that a large container does not cost empty cells.
+  void build_fitted(const Vec<Dim>* x, std::size_t n, const Vec<Dim>& lo, const Vec<Dim>& hi, double cell_size) {
+    build_impl(x, n, lo, hi, cell_size, true);
   }
 
   // The sorted-index ranges [b, e) of the 3^Dim cells around p: 3^(Dim−1) rows of three
   // contiguous cells. Returns the number of ranges written to `ranges`.
-  static constexpr int kMaxRanges = Dim == 2 ? 3 : 9;
-  int candidate_ranges(const Vec<Dim>& p, std::array<std::pair<std::uint32_t, std::uint32_t>, kMaxRanges>& ranges) const {
-    const std::array<int, Dim> c = cell_coords(p);
-    const int x0 = std::max(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims_[0] - 1);
-    int k = 0;
-    auto row = [&](std::size_t row_base) {
-      ranges[static_cast<std::size_t>(k++)] = {cell_start_[row_base + static_cast<std::size_t>(x0)],
-                                               cell_start_[row_base + static_cast<std::size_t>(x1) + 1]};
-    };
-    if constexpr (Dim == 2) {
-      for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
-        row(static_cast<std::size_t>(y) * static_cast<std::size_t>(dims_[0]));
-    } else {
-      for (int z = std::max(c[2] - 1, 0); z <= std::min(c[2] + 1, dims_[2] - 1); ++z)
-        for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
-          row((static_cast<std::size_t>(z) * static_cast<std::size_t>(dims_[1]) + static_cast<std::size_t>(y)) *
-              static_cast<std::size_t>(dims_[0]));
-    }
-    return k;
+  int candidate_ranges(const Vec<Dim>& p, Ranges& ranges) const { return ranges_within(p, -1.0, ranges); }
+
+  // The same restricted to the cells whose box comes closer to p than `radius` (≤ the cell
+  // size): rows whose (y, z) cross-section is too far are left out, and the end cells of a
+  // row are trimmed. The points left out are all at distance ≥ radius from p; the order of
+  // the rest is unchanged.
+  int candidate_ranges(const Vec<Dim>& p, double radius, Ranges& ranges) const {
+    return ranges_within(p, radius, ranges);
   }
 
   // Calls f(j, x_j) for every point j in the 3^Dim cells around p (a superset of the
   // points within one cell size of p).
   template <class F>
   void for_each_candidate(const Vec<Dim>& p, F&& f) const {
-    std::array<std::pair<std::uint32_t, std::uint32_t>, kMaxRanges> ranges;
+    Ranges ranges;
     const int k = candidate_ranges(p, ranges);
     for (int r = 0; r < k; ++r)
-      for (std::uint32_t s = ranges[static_cast<std::size_t>(r)].first; s < ranges[static_cast<std::size_t>(r)].second; ++s)
-        f(sorted_[s], sorted_x_[s]);
+      for (std::uint32_t s = ranges[static_cast<std::size_t>(r)].first; s < ranges[static_cast<std::size_t>(r)].second; ++s) {
+        Vec<Dim> xs;
+        for (int a = 0; a < Dim; ++a) xs[a] = sorted_c_[static_cast<std::size_t>(a)][s];
+        f(sorted_[s], xs);
+      }
   }
 
-  // Sorted order and positions, for scans over candidate_ranges.
+  // Sorted order and the coordinates along axis a in sorted order, for scans over
+  // candidate_ranges.
   const std::uint32_t* sorted_index() const { return sorted_.data(); }
-  const Vec<Dim>* sorted_positions() const { return sorted_x_.data(); }
+  // The sorted slot of point i (sorted_index()[slot_of(i)] == i).
+  std::uint32_t slot_of(std::size_t i) const { return slot_of_[i]; }
+  const double* sorted_coordinate(int a) const { return sorted_c_[static_cast<std::size_t>(a)].data(); }
 
   std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
   std::size_t size() const { return sorted_.size(); }
   // The points in cell-sorted order (for locality-friendly reordering).
   const std::vector<std::uint32_t>& sorted_order() const { return sorted_; }
+  // Cell coordinates of p (clamped to the grid) and the grid's size in cells.
+  std::array<int, Dim> coordinates_of(const Vec<Dim>& p) const { return cell_coords(p); }
+  const std::array<int, Dim>& dims() const { return dims_; }
+  // The points in the Z-order (Morton order: the cell coordinates' bits interleaved) of their
+  // cells, within a cell in index order: neighbours in space are mostly near in this order in
+  // every direction, unlike the x-fastest cell order, whose neighbours along z are a plane
+  // apart. Depends on the positions only.
+  std::vector<std::uint32_t> z_order() const {
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys;  // (Morton key, cell)
+    const std::size_t cells = cell_count();
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (cell_start_[c] == cell_start_[c + 1]) continue;
+      std::size_t rest = c;
+      std::uint64_t key = 0;
+      for (int a = 0; a < Dim; ++a) {
+        const std::uint64_t ca = rest % static_cast<std::size_t>(dims_[a]);
+        rest /= static_cast<std::size_t>(dims_[a]);
+        for (int bit = 0; bit < 64 / Dim; ++bit) key |= ((ca >> bit) & 1u) << (Dim * bit + a);
+      }
+      keys.push_back({key, static_cast<std::uint32_t>(c)});
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<std::uint32_t> order;
+    order.reserve(size());
+    for (const auto& [key, c] : keys) order.insert(order.end(), sorted_.begin() + cell_start_[c], sorted_.begin() + cell_start_[c + 1]);
+    return order;
+  }
 
  private:
+  void build_impl(const Vec<Dim>* x, std::size_t n, const Vec<Dim>& lo, const Vec<Dim>& hi, double cell_size, bool fit) {
+    cell_ = cell_size;
+    inv_cell_ = 1.0 / cell_size;
+    cell_of_.resize(n);
+    sorted_.resize(n);
+    slot_of_.resize(n);
+    for (int a = 0; a < Dim; ++a) sorted_c_[static_cast<std::size_t>(a)].resize(n);
+    team_box_.resize(2 * static_cast<std::size_t>(std::max(1, max_threads())));
+    std::size_t cells = 0;
+    // Parallel stable counting sort: thread t of T histograms its slice of the particles into
+    // counts_[t]; the slots of cell c go to slice 0 first, then slice 1, ..., so each thread can
+    // scatter its own slice and the result is the serial stable order for any T.
+    particle_team(static_cast<std::ptrdiff_t>(n), [&](int t, int nt) {
+      const auto [b, e] = team_slice(static_cast<std::ptrdiff_t>(n), t, nt);
+      if (fit) {
+        // Bounding box of the slice (comparisons skip NaN; min and max are exact, so the
+        // box does not depend on how the slices are cut).
+        Vec<Dim> l = hi, u = lo;
+        for (std::ptrdiff_t i = b; i < e; ++i)
+          for (int a = 0; a < Dim; ++a) {
+            if (x[i][a] < l[a]) l[a] = x[i][a];
+            if (x[i][a] > u[a]) u[a] = x[i][a];
+          }
+        team_box_[2 * static_cast<std::size_t>(t)] = l;
+        team_box_[2 * static_cast<std::size_t>(t) + 1] = u;
+        team_barrier();
+      }
+      if (t == 0) {
+        Vec<Dim> l = lo, u = hi;
+        if (fit) {
+          l = hi;
+          u = lo;
+          for (int s = 0; s < nt; ++s)
+            for (int a = 0; a < Dim; ++a) {
+              l[a] = std::min(l[a], team_box_[2 * static_cast<std::size_t>(s)][a]);
+              u[a] = std::max(u[a], team_box_[2 * static_cast<std::size_t>(s) + 1][a]);
+            }
+          l = max(l, lo);
+          u = min(u, hi);
+        }
+        lo_ = l;
+        cells = 1;
+        for (int a = 0; a < Dim; ++a) {
+          dims_[a] = std::max(1, static_cast<int>(std::ceil((u[a] - l[a]) * inv_cell_)));
+          cells *= static_cast<std::size_t>(dims_[a]);
+        }
+        cell_start_.resize(cells + 1);
+        counts_.resize(static_cast<std::size_t>(nt) * cells);
+        slice_sum_.assign(static_cast<std::size_t>(nt) + 1, 0);
+      }
+      team_barrier();
+      std::uint32_t* count = counts_.data() + static_cast<std::size_t>(t) * cells;
+      std::fill(count, count + cells, 0u);
+      for (std::ptrdiff_t i = b; i < e; ++i) {
+        const std::uint32_t c = cell_index(cell_coords(x[i]));
+        cell_of_[static_cast<std::size_t>(i)] = c;
+        ++count[c];
+      }
+      team_barrier();
+      // Exclusive prefix sum over (cell, slice), cells split into one range per thread:
+      // first each range's total, then the ranges' offsets, then the cursors.
+      const auto [cb, ce] = team_slice(static_cast<std::ptrdiff_t>(cells), t, nt);
+      std::uint32_t sum = 0;
+      for (std::ptrdiff_t c = cb; c < ce; ++c)
+        for (int s = 0; s < nt; ++s) sum += counts_[static_cast<std::size_t>(s) * cells + static_cast<std::size_t>(c)];
+      slice_sum_[static_cast<std::size_t>(t) + 1] = sum;
+      team_barrier();
+      std::uint32_t run = 0;
+      for (int s = 0; s < t; ++s) run += slice_sum_[static_cast<std::size_t>(s) + 1];
+      for (std::ptrdiff_t c = cb; c < ce; ++c) {
+        cell_start_[static_cast<std::size_t>(c)] = run;
+        for (int s = 0; s < nt; ++s) {
+          std::uint32_t& k = counts_[static_cast<std::size_t>(s) * cells + static_cast<std::size_t>(c)];
+          const std::uint32_t m = k;
+          k = run;
+          run += m;
+        }
+      }
+      team_barrier();
+      for (std::ptrdiff_t i = b; i < e; ++i) {
+        const std::uint32_t slot = count[cell_of_[static_cast<std::size_t>(i)]]++;
+        sorted_[slot] = static_cast<std::uint32_t>(i);
+        slot_of_[static_cast<std::size_t>(i)] = slot;
+        for (int a = 0; a < Dim; ++a) sorted_c_[static_cast<std::size_t>(a)][slot] = x[i][a];
+      }
+    });
+    cell_start_[cell_start_.size() - 1] = static_cast<std::uint32_t>(n);
+  }
+
+  // radius < 0: all 3^Dim cells.
+  int ranges_within(const Vec<Dim>& p, double radius, Ranges& ranges) const {
+    const std::array<int, Dim> c = cell_coords(p);
+    // Squared lower bounds of the distance from p to the cells at offsets −1, 0, +1 along each
+    // axis. Border cells also hold the clamped points outside the grid, so only their inner
+    // faces bound them, which are the faces used here. The bounds are shrunk by a margin far
+    // above the rounding of the cell assignment, so that skipping is always exact.
+    std::array<std::array<double, 3>, Dim> b2{};
+    const bool trim = radius > 0.0;
+    const double r2 = radius * radius, margin = 1e-7 * cell_;
+    if (trim)
+      for (int a = 0; a < Dim; ++a) {
+        const double face = lo_[a] + c[a] * cell_;
+        const double below = std::max(p[a] - face - margin, 0.0);
+        const double above = std::max(face + cell_ - p[a] - margin, 0.0);
+        b2[static_cast<std::size_t>(a)] = {below * below, 0.0, above * above};
+      }
+    const int xl = c[0] > 0 ? c[0] - 1 : 0, xh = c[0] < dims_[0] - 1 ? c[0] + 1 : c[0];
+    int k = 0;
+    auto row = [&](std::size_t row_base, double d2) {
+      if (trim && !(d2 < r2)) return;
+      int x0 = xl, x1 = xh;
+      if (trim) {
+        if (x0 < c[0] && !(d2 + b2[0][0] < r2)) x0 = c[0];
+        if (x1 > c[0] && !(d2 + b2[0][2] < r2)) x1 = c[0];
+      }
+      const std::uint32_t b = cell_start_[row_base + static_cast<std::size_t>(x0)];
+      const std::uint32_t e = cell_start_[row_base + static_cast<std::size_t>(x1) + 1];
+      if (b < e) ranges[static_cast<std::size_t>(k++)] = {b, e};
+    };
+    const std::size_t nx = static_cast<std::size_t>(dims_[0]);
+    if constexpr (Dim == 2) {
+      for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
+        row(static_cast<std::size_t>(y) * nx, b2[1][static_cast<std::size_t>(y - c[1] + 1)]);
+    } else {
+      const std::size_t ny = static_cast<std::size_t>(dims_[1]);
+      for (int z = std::max(c[2] - 1, 0); z <= std::min(c[2] + 1, dims_[2] - 1); ++z)
+        for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
+          row((static_cast<std::size_t>(z) * ny + static_cast<std::size_t>(y)) * nx,
+              b2[2][static_cast<std::size_t>(z - c[2] + 1)] + b2[1][static_cast<std::size_t>(y - c[1] + 1)]);
+    }
+    return k;
+  }
+
   std::array<int, Dim> cell_coords(const Vec<Dim>& p) const {
     std::array<int, Dim> c{};
     for (int a = 0; a < Dim; ++a) {
-      const double t = std::floor((p[a] - lo_[a]) * inv_cell_);
-      // Clamp in floating point first so that far-away or non-finite points stay in range.
+      // floor(t) clamped to [0, dims − 1]: clamped in floating point first so that far-away or
+      // non-finite points stay in range; on [0, dims − 1) the conversion truncates, which is
+      // floor there, and floor(t) < dims − 1 exactly when t < dims − 1 (without std::floor,
+      // a library call on baseline x86-64, three per point and query).
+      const double t = (p[a] - lo_[a]) * inv_cell_;
       c[a] = t >= 0.0 ? (t < dims_[a] - 1 ? static_cast<int>(t) : dims_[a] - 1) : 0;
     }
     return c;
@@ -117,88 +279,144 @@ class UniformGrid {
   }
 
   Vec<Dim> lo_{};
-  double inv_cell_ = 1.0;
+  double cell_ = 1.0, inv_cell_ = 1.0;
   std::array<int, Dim> dims_{};
-  std::vector<std::uint32_t> cell_of_, cell_start_, cursor_, sorted_;
-  std::vector<Vec<Dim>> sorted_x_;
+  std::vector<std::uint32_t> cell_of_, cell_start_, counts_, slice_sum_, sorted_, slot_of_;
+  std::array<std::vector<double>, Dim> sorted_c_;
+  std::vector<Vec<Dim>> team_box_;
 };
 
-// Compressed neighbour rows: the neighbours of query i are index[offset[i] .. offset[i+1]).
-struct NeighborList {
-  std::vector<std::uint32_t> offset;
-  std::vector<std::uint32_t> index;
-  std::vector<std::vector<std::uint32_t>> chunks;  // build scratch, kept to reuse its memory
-  std::vector<std::size_t> chunk_used;             // entries of each chunk in use
-  std::size_t pairs() const { return index.size(); }
-  std::uint32_t begin(std::size_t i) const { return offset[i]; }
-  std::uint32_t end(std::size_t i) const { return offset[i + 1]; }
+// Neighbour rows of queries 0..n−1, stored by chunks of `chunk` queries (a power of two; the
+// chunks of for_each_particle_chunk): the rows of a chunk are contiguous in its buffer, which
+// the thread that found them wrote (no copy into one array). row(i) is the list of query i.
+class NeighborList {
+ public:
+  struct Row {
+    const std::uint32_t *first, *last;
+    const std::uint32_t* begin() const { return first; }
+    const std::uint32_t* end() const { return last; }
+    std::size_t size() const { return static_cast<std::size_t>(last - first); }
+  };
+
+  std::size_t size() const { return end_.size(); }
+  std::size_t pairs() const { return pairs_; }
+  std::size_t chunk() const { return std::size_t{1} << shift_; }
+  Row row(std::size_t i) const {
+    const std::uint32_t* base = parts_[i >> shift_].data();
+    const std::uint32_t b = (i & (chunk() - 1)) != 0 ? end_[i - 1] : 0;
+    return {base + b, base + end_[i]};
+  }
+
+ private:
+  template <int Dim>
+  friend void find_neighbors(const UniformGrid<Dim>&, const Vec<Dim>*, std::size_t, double, bool, NeighborList&);
+  int shift_ = 0;
+  std::size_t pairs_ = 0;
+  std::vector<std::uint32_t> end_;                 // end of row i within its chunk's buffer
+  std::vector<std::vector<std::uint32_t>> parts_;  // one buffer per chunk, kept to reuse its memory
 };
+
+namespace detail {
+
+// Appends the points of sorted slots [b, e) closer than √r2max to xi to out (ascending slot
+// order) and returns how many: branch-free, every candidate is written and the end advances
+// only on a hit (the accept test is random for jittered particles and would mispredict
+// about half the time). With SSE2 two candidates at a time (per-axis arrays, the same
+// operations as the scalar loop, so the same decisions).
+template <int Dim>
+inline std::size_t append_hits(const Vec<Dim>& xi, const std::array<const double*, Dim>& xs, const std::uint32_t* idx,
+                               std::uint32_t b, std::uint32_t e, double r2max, std::uint32_t* out) {
+  const std::size_t len = e - b;
+  const double* x0 = xs[0] + b;
+  const double* x1 = xs[1] + b;
+  const double* x2 = xs[Dim - 1] + b;
+  const std::uint32_t* id = idx + b;
+  std::size_t count = 0, t = 0;
+#if defined(__SSE2__)
+  const __m128d q0 = _mm_set1_pd(xi[0]), q1 = _mm_set1_pd(xi[1]), q2 = _mm_set1_pd(xi[Dim - 1]);
+  const __m128d r2 = _mm_set1_pd(r2max);
+  for (; t + 2 <= len; t += 2) {
+    const __m128d d0 = _mm_sub_pd(q0, _mm_loadu_pd(x0 + t));
+    const __m128d d1 = _mm_sub_pd(q1, _mm_loadu_pd(x1 + t));
+    __m128d d2 = _mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1));
+    if constexpr (Dim == 3) {
+      const __m128d dz = _mm_sub_pd(q2, _mm_loadu_pd(x2 + t));
+      d2 = _mm_add_pd(d2, _mm_mul_pd(dz, dz));
+    }
+    const unsigned m = static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(d2, r2)));
+    out[count] = id[t];
+    count += m & 1u;
+    out[count] = id[t + 1];
+    count += m >> 1;
+  }
+#endif
+  for (; t < len; ++t) {
+    const double d0 = xi[0] - x0[t], d1 = xi[1] - x1[t];
+    double d2 = d0 * d0 + d1 * d1;
+    if constexpr (Dim == 3) {
+      const double dz = xi[Dim - 1] - x2[t];
+      d2 += dz * dz;
+    }
+    out[count] = id[t];
+    count += d2 < r2max;
+  }
+  return count;
+}
+
+}  // namespace detail
 
 // Points of `grid` within `radius` (r < radius) of each query q[0..nq). With exclude_self,
 // the query set is the grid's set and j = i is left out.
 template <int Dim>
 void find_neighbors(const UniformGrid<Dim>& grid, const Vec<Dim>* q, std::size_t nq, double radius,
                     bool exclude_self, NeighborList& out) {
-  // Fixed-size chunks (independent of the thread count), each filled by one thread, then
-  // concatenated: one pass over the candidates instead of a count pass and a fill pass.
-  constexpr std::size_t kChunk = 512;
-  const std::size_t chunks = (nq + kChunk - 1) / kChunk;
-  std::vector<std::vector<std::uint32_t>>& parts = out.chunks;
-  if (parts.size() < chunks) parts.resize(chunks);
-  out.offset.assign(nq + 1, 0);
+  // Chunks of particle_chunk(nq) queries, each filled by one thread into its own buffer: one
+  // pass over the candidates, no count pass and no copy.
+  const std::ptrdiff_t chunk = particle_chunk(static_cast<std::ptrdiff_t>(nq));
+  out.shift_ = 0;
+  while ((std::ptrdiff_t{1} << out.shift_) < chunk) ++out.shift_;
+  const std::size_t chunks = (nq + out.chunk() - 1) / out.chunk();
+  if (out.parts_.size() < chunks) out.parts_.resize(chunks);
+  out.end_.resize(nq);
   const double r2max = radius * radius;
-  out.chunk_used.assign(chunks, 0);
-  auto fill_chunk = [&](std::ptrdiff_t c) {
-    std::vector<std::uint32_t>& part = parts[static_cast<std::size_t>(c)];
-    std::size_t used = 0;
-    const std::size_t b = static_cast<std::size_t>(c) * kChunk, e = std::min(nq, b + kChunk);
-    std::array<std::pair<std::uint32_t, std::uint32_t>, UniformGrid<Dim>::kMaxRanges> ranges;
-    const std::uint32_t* idx = grid.sorted_index();
-    const Vec<Dim>* xs = grid.sorted_positions();
-    for (std::size_t i = b; i < e; ++i) {
+  std::array<const double*, Dim> xs;
+  for (int a = 0; a < Dim; ++a) xs[static_cast<std::size_t>(a)] = grid.sorted_coordinate(a);
+  const std::uint32_t* idx = grid.sorted_index();
+  std::vector<std::size_t> used(chunks, 0);
+  // Owner-first chunks: chunk costs differ where the particles cluster.
+  for_each_particle_chunk(static_cast<std::ptrdiff_t>(nq), static_cast<std::ptrdiff_t>(out.chunk()),
+                          [&](std::ptrdiff_t c, std::ptrdiff_t b, std::ptrdiff_t e) {
+    std::vector<std::uint32_t>& part = out.parts_[static_cast<std::size_t>(c)];
+    std::size_t n_used = 0;
+    typename UniformGrid<Dim>::Ranges ranges;
+    for (std::ptrdiff_t ii = b; ii < e; ++ii) {
+      const std::size_t i = static_cast<std::size_t>(ii);
       const Vec<Dim> xi = q[i];
-      const int k = grid.candidate_ranges(xi, ranges);
+      const int k = grid.candidate_ranges(xi, radius, ranges);
       std::size_t total = 0;
       for (int r = 0; r < k; ++r) total += ranges[static_cast<std::size_t>(r)].second - ranges[static_cast<std::size_t>(r)].first;
       // Room for every candidate (grown geometrically, never zero-filled per query).
-      if (part.size() < used + total) part.resize(std::max(2 * part.size(), used + total));
-      // Branch-free append: write every candidate, advance only on a hit (the accept test
-      // is random for jittered particles and would mispredict about half the time).
-      std::uint32_t* out_ptr = part.data() + used;
+      if (part.size() < n_used + total) part.resize(std::max(2 * part.size(), n_used + total));
+      std::uint32_t* out_ptr = part.data() + n_used;
       std::size_t count = 0;
-      const std::uint32_t self = exclude_self ? static_cast<std::uint32_t>(i) : UINT32_MAX;
-      for (int r = 0; r < k; ++r)
-        for (std::uint32_t s = ranges[static_cast<std::size_t>(r)].first; s < ranges[static_cast<std::size_t>(r)].second; ++s) {
-          double d2 = 0.0;
-          for (int a = 0; a < Dim; ++a) { const double d = xi[a] - xs[s][a]; d2 += d * d; }
-          const std::uint32_t j = idx[s];
-          out_ptr[count] = j;
-          count += static_cast<std::size_t>((d2 < r2max) & (j != self));
+      // With exclude_self, the range holding i's own slot is scanned in two parts around it.
+      const std::uint32_t self = exclude_self ? grid.slot_of(i) : UINT32_MAX;
+      for (int r = 0; r < k; ++r) {
+        const auto [rb, re] = ranges[static_cast<std::size_t>(r)];
+        if (self >= rb && self < re) {
+          count += detail::append_hits<Dim>(xi, xs, idx, rb, self, r2max, out_ptr + count);
+          count += detail::append_hits<Dim>(xi, xs, idx, self + 1, re, r2max, out_ptr + count);
+        } else {
+          count += detail::append_hits<Dim>(xi, xs, idx, rb, re, r2max, out_ptr + count);
         }
-      used += count;
-      out.offset[i + 1] = static_cast<std::uint32_t>(count);
+      }
+      n_used += count;
+      out.end_[i] = static_cast<std::uint32_t>(n_used);
     }
-    out.chunk_used[static_cast<std::size_t>(c)] = used;
-  };
-  // Dynamic scheduling: chunk costs differ where the particles cluster.
-  if (static_cast<std::ptrdiff_t>(nq) < kParallelGrain) {
-    for (std::size_t c = 0; c < chunks; ++c) fill_chunk(static_cast<std::ptrdiff_t>(c));
-  } else {
-    parallel_for_dynamic(static_cast<std::ptrdiff_t>(chunks), fill_chunk);
-  }
-  for (std::size_t i = 0; i < nq; ++i) out.offset[i + 1] += out.offset[i];
-  out.index.resize(out.offset[nq]);
-  auto copy_chunk = [&](std::ptrdiff_t c) {
-    const std::size_t b = static_cast<std::size_t>(c) * kChunk;
-    const std::vector<std::uint32_t>& part = parts[static_cast<std::size_t>(c)];
-    std::copy(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(out.chunk_used[static_cast<std::size_t>(c)]),
-              out.index.begin() + out.offset[b]);
-  };
-  if (static_cast<std::ptrdiff_t>(nq) < kParallelGrain) {
-    for (std::size_t c = 0; c < chunks; ++c) copy_chunk(static_cast<std::ptrdiff_t>(c));
-  } else {
-    parallel_for(static_cast<std::ptrdiff_t>(chunks), copy_chunk);
-  }
+    used[static_cast<std::size_t>(c)] = n_used;
+  });
+  out.pairs_ = 0;
+  for (std::size_t u : used) out.pairs_ += u;
 }
 
 }  // namespace lumiflow::sph

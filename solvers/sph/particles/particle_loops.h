@@ -4,8 +4,24 @@
 // at 1600 particles, 0.65 µs per particle-step serial, 5.1 µs with 2 spinning threads under
 // load). The choice depends only on n, never on the thread count, and the serial sum uses
 // deterministic_sum's blocking, so the bits are the same for 1 and 2 threads either way.
+//
+// The passes of a step go through for_each_particle_chunk: fixed chunks (a function of n
+// only), each thread first works through its own contiguous share of them and then takes
+// chunks from the end of the other threads' shares. Why (measured on the 2-core machine,
+// bench/sph): the two cores' speeds differ by up to 40 % for minutes at a time (another
+// machine's load on the host), so equal static halves wait for the slower core; dynamic
+// scheduling balances but hands chunks out in random order, so the particles a core writes
+// in one pass were read by the other core in the previous one and every cache line moves
+// (the integrate pass took 2.3× longer with 2 threads than with 1). The owner-first order
+// keeps a particle on the same core in every pass unless that core falls behind.
 #pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/parallel.h"
@@ -21,6 +37,80 @@ void for_each_particle(std::ptrdiff_t n, F&& f) {
   } else {
     parallel_for(n, f);
   }
+}
+
+// Particles per chunk of for_each_particle_chunk and of the neighbour list's rows, a power of
+// two from 64 to 1024 and a function of n only: about 64 chunks, so that the last chunk of a
+// core is a small part of its work, and at least 64 particles, so that taking a chunk (one
+// compare-and-swap) costs nothing next to it.
+inline std::ptrdiff_t particle_chunk(std::ptrdiff_t n) {
+  std::ptrdiff_t c = 64;
+  while (c < 1024 && c < n / 64) c *= 2;
+  return c;
+}
+
+// Calls f(c, b, e) for the chunks c = [b, e) of [0, n) of size `chunk`, each exactly once, on
+// any thread: the caller writes per-particle or per-chunk results only, so they are the same
+// for any thread count and any schedule. Serial below the grain size.
+template <class F>
+void for_each_particle_chunk(std::ptrdiff_t n, std::ptrdiff_t chunk, F&& f) {
+  const std::ptrdiff_t chunks = (n + chunk - 1) / chunk;
+  auto run = [&](std::ptrdiff_t c) { f(c, c * chunk, std::min(n, (c + 1) * chunk)); };
+  if (n < kParallelGrain || omp_get_max_threads() == 1) {
+    for (std::ptrdiff_t c = 0; c < chunks; ++c) run(c);
+    return;
+  }
+  // Each thread's share [front, back) of the chunks in one word, so that the owner (taking the
+  // front) and a thief (taking the back) agree by compare-and-swap on who gets a chunk.
+  struct alignas(64) Share {
+    std::atomic<std::uint64_t> range;
+  };
+  const int nt = omp_get_max_threads();
+  std::vector<Share> shares(static_cast<std::size_t>(nt));
+  for (int t = 0; t < nt; ++t) {
+    const std::uint64_t b = static_cast<std::uint64_t>(chunks * t / nt), e = static_cast<std::uint64_t>(chunks * (t + 1) / nt);
+    shares[static_cast<std::size_t>(t)].range.store(b | (e << 32), std::memory_order_relaxed);
+  }
+  auto take = [&](int t, bool front) -> std::ptrdiff_t {
+    std::atomic<std::uint64_t>& r = shares[static_cast<std::size_t>(t)].range;
+    std::uint64_t v = r.load(std::memory_order_relaxed);
+    while (true) {
+      const std::uint64_t b = v & 0xffffffffu, e = v >> 32;
+      if (b >= e) return -1;
+      const std::uint64_t next = front ? (b + 1) | (e << 32) : b | ((e - 1) << 32);
+      if (r.compare_exchange_weak(v, next, std::memory_order_acq_rel, std::memory_order_relaxed))
+        return static_cast<std::ptrdiff_t>(front ? b : e - 1);
+    }
+  };
+  // A thread the runtime does not start leaves its share to the thieves.
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    for (std::ptrdiff_t c; (c = take(t, true)) >= 0;) run(c);
+    for (int k = 1; k < nt; ++k)
+      for (std::ptrdiff_t c; (c = take((t + k) % nt, false)) >= 0;) run(c);
+  }
+}
+
+// One parallel region for a multi-pass loop over n particles (fewer fork/joins than one
+// parallel_for per pass): f(t, nt) runs on each of the nt threads of the team, which split the
+// work with team_slice and synchronise with team_barrier. Below the grain size the team is
+// one thread. The caller keeps the results independent of nt (e.g. the counting sort).
+template <class F>
+void particle_team(std::ptrdiff_t n, F&& f) {
+#pragma omp parallel if (n >= kParallelGrain)
+  f(omp_get_thread_num(), omp_get_num_threads());
+}
+
+inline void team_barrier() {
+#pragma omp barrier
+}
+
+// The static slice [b, e) of [0, n) of thread t of nt (contiguous, sizes differing by ≤ 1).
+inline std::pair<std::ptrdiff_t, std::ptrdiff_t> team_slice(std::ptrdiff_t n, int t, int nt) {
+  const std::ptrdiff_t q = n / nt, r = n % nt;
+  const std::ptrdiff_t b = t * q + std::min<std::ptrdiff_t>(t, r);
+  return {b, b + q + (t < r ? 1 : 0)};
 }
 
 template <class T, class F>

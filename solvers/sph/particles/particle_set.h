@@ -2,6 +2,7 @@
 // density and force passes stream only what they read). All particles share one mass.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "core/vec.h"
@@ -16,6 +17,7 @@ struct ParticleSet {
   std::vector<double> rho;        // density, kg/m^Dim
   std::vector<double> p;          // pressure, Pa
   std::vector<double> p_rho2;     // p/ρ², the factor of Eq. (20) (seed: pressDivDens2)
+  std::vector<std::uint32_t> id;  // index at construction (particles are renumbered with reorder_every)
   double mass = 0.0;              // kg (per m of depth in 2D)
 
   std::size_t size() const { return x.size(); }
@@ -26,6 +28,22 @@ struct ParticleSet {
     rho.resize(n);
     p.resize(n);
     p_rho2.resize(n);
+    id.resize(n);
+  }
+
+  // Renumbers the particles: new particle k is old particle order[k].
+  void permute(const std::vector<std::uint32_t>& order) {
+    auto gather = [&](auto& a) {
+      auto old = a;
+      for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
+    };
+    gather(x);
+    gather(v);
+    gather(a);
+    gather(rho);
+    gather(p);
+    gather(p_rho2);
+    gather(id);
   }
 };
 

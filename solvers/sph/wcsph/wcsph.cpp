@@ -35,6 +35,18 @@ class PhaseTimer {
   std::chrono::steady_clock::time_point t0_;
 };
 
+// The passes of a step run over the chunks of the neighbour rows (particle_chunk), owner first
+// (particle_loops.h): f(b, e) for each chunk [b, e) of the n particles.
+std::size_t chunk_size(std::size_t n) { return static_cast<std::size_t>(particle_chunk(static_cast<std::ptrdiff_t>(n))); }
+std::size_t chunk_count(std::size_t n) { return (n + chunk_size(n) - 1) / chunk_size(n); }
+template <class F>
+void for_each_chunk(std::size_t n, F&& f) {
+  for_each_particle_chunk(static_cast<std::ptrdiff_t>(n), particle_chunk(static_cast<std::ptrdiff_t>(n)),
+                          [&](std::ptrdiff_t, std::ptrdiff_t b, std::ptrdiff_t e) {
+                            f(static_cast<std::size_t>(b), static_cast<std::size_t>(e));
+                          });
+}
+
 }  // namespace
 
 template <int Dim>
@@ -91,6 +103,7 @@ void Wcsph<Dim>::init(std::vector<V> x, std::vector<V> v) {
   fluid_.resize(n);
   fluid_.x = std::move(x);
   fluid_.v = std::move(v);
+  for (std::size_t i = 0; i < n; ++i) fluid_.id[i] = static_cast<std::uint32_t>(i);
   // Mass rule: the seed's m = ρ0 V (V = spacing^Dim, framework particleVolume), or the mass
   // that gives exactly ρ0 on the interior of the regular lattice.
   fluid_.mass = p_.mass_rule == MassRule::Volume ? p_.rho0 * std::pow(p_.spacing, Dim)
@@ -107,6 +120,14 @@ void Wcsph<Dim>::init(std::vector<V> x, std::vector<V> v) {
   if (p_.walls == WallModel::Particles) {
     boundary_ = sample_box_walls<Dim>(box_lo_, box_hi_, p_.spacing, layers);
     boundary_grid_.build(boundary_.x.data(), boundary_.size(), grid_lo_, grid_hi_, p_.h);
+    if (p_.reorder_every > 0) {  // the wall particles in Z-order too (once: they do not move)
+      std::vector<V> bx(boundary_.size());
+      const std::vector<std::uint32_t> order =
+          p_.reorder_order == ReorderOrder::Morton ? boundary_grid_.z_order() : boundary_grid_.sorted_order();
+      for (std::size_t k = 0; k < order.size(); ++k) bx[k] = boundary_.x[order[k]];
+      boundary_.x = std::move(bx);
+      boundary_grid_.build(boundary_.x.data(), boundary_.size(), grid_lo_, grid_hi_, p_.h);
+    }
     if (p_.boundary_volume == BoundaryVolume::Akinci) compute_boundary_psi(boundary_, w_density_, p_.rho0, boundary_grid_);
     else boundary_.psi.assign(boundary_.size(), p_.rho0 / lattice_kernel_sum(w_density_, p_.spacing));
   }
@@ -122,15 +143,13 @@ void Wcsph<Dim>::init(std::vector<V> x, std::vector<V> v) {
 
 template <int Dim>
 void Wcsph<Dim>::step() {
+  if (p_.reorder_every > 0 && steps_ % p_.reorder_every == 0) reorder_particles();
   find_neighbours();
   compute_density();
   compute_pressure();
   compute_accelerations();
   choose_time_step();
   integrate();
-  check_blow_up();
-  enforce_walls();
-  check_left_domain();
   time_ += dt_;
   ++steps_;
 }
@@ -142,6 +161,16 @@ void Wcsph<Dim>::update_density() {
   compute_pressure();
 }
 
+// Option reorder_every: renumbers the fluid particles by their grid cells, the cells in
+// Z-order or in the grid's order (memory locality of the neighbour passes; Ihmsen et al. 2011
+// sort the particles by a z-index for the same reason). Timed with the neighbour search.
+template <int Dim>
+void Wcsph<Dim>::reorder_particles() {
+  PhaseTimer t(phase_seconds_[kNeighbours]);
+  grid_.build_fitted(fluid_.x.data(), fluid_.size(), grid_lo_, grid_hi_, p_.h);
+  fluid_.permute(p_.reorder_order == ReorderOrder::Morton ? grid_.z_order() : grid_.sorted_order());
+}
+
 // Uniform grid of cell size h, rebuilt by counting sort; neighbour rows shared by density
 // and forces (seed §三(三)2 searched the blocks once per pass and copied the particles).
 template <int Dim>
@@ -150,14 +179,7 @@ void Wcsph<Dim>::find_neighbours() {
   const std::size_t n = fluid_.size();
   // The grid spans the particles' bounding box (never more than the box plus the margin),
   // so that a large container does not cost empty cells.
-  V lo = grid_hi_, hi = grid_lo_;
-  for (std::size_t i = 0; i < n; ++i) {
-    lo = min(lo, fluid_.x[i]);
-    hi = max(hi, fluid_.x[i]);
-  }
-  lo = max(lo, grid_lo_);
-  hi = min(hi, grid_hi_);
-  grid_.build(fluid_.x.data(), n, lo, hi, p_.h);
+  grid_.build_fitted(fluid_.x.data(), n, grid_lo_, grid_hi_, p_.h);
   find_neighbors(grid_, fluid_.x.data(), n, p_.h, true, nbr_);
   if (boundary_.size() > 0) find_neighbors(boundary_grid_, fluid_.x.data(), n, p_.h, false, boundary_nbr_);
 }
@@ -167,20 +189,25 @@ void Wcsph<Dim>::find_neighbours() {
 template <int Dim>
 void Wcsph<Dim>::compute_density() {
   PhaseTimer t(phase_seconds_[kDensity]);
-  const double m = fluid_.mass, w0 = w_density_.value(0.0);
+  // Local copies and raw pointers: the stores to ρ could alias the members otherwise, and
+  // the compiler would reload them in the pair loop.
+  const Kernel<Dim> w = w_density_;
+  const double m = fluid_.mass, w0 = w.value(0.0);
   const bool walls = boundary_.size() > 0;
-  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    const V xi = fluid_.x[i];
-    double sum = w0;
-    for (std::uint32_t k = nbr_.begin(i); k < nbr_.end(i); ++k) sum += w_density_.value(length(xi - fluid_.x[nbr_.index[k]]));
-    double rho = m * sum;
-    if (walls)
-      for (std::uint32_t k = boundary_nbr_.begin(i); k < boundary_nbr_.end(i); ++k) {
-        const std::uint32_t b = boundary_nbr_.index[k];
-        rho += boundary_.psi[b] * w_density_.value(length(xi - boundary_.x[b]));
-      }
-    fluid_.rho[i] = rho;
+  const V* x = fluid_.x.data();
+  const V* xb = boundary_.x.data();
+  const double* psi = boundary_.psi.data();
+  double* rho_out = fluid_.rho.data();
+  for_each_chunk(fluid_.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const V xi = x[i];
+      double sum = w0;
+      for (std::uint32_t j : nbr_.row(i)) sum += w.value(length(xi - x[j]));
+      double rho = m * sum;
+      if (walls)
+        for (std::uint32_t k : boundary_nbr_.row(i)) rho += psi[k] * w.value(length(xi - xb[k]));
+      rho_out[i] = rho;
+    }
   });
 }
 
@@ -188,11 +215,15 @@ void Wcsph<Dim>::compute_density() {
 template <int Dim>
 void Wcsph<Dim>::compute_pressure() {
   PhaseTimer t(phase_seconds_[kPressure]);
-  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    const double p = eos_.pressure(fluid_.rho[i]);
-    fluid_.p[i] = p;
-    fluid_.p_rho2[i] = p / (fluid_.rho[i] * fluid_.rho[i]);
+  const TaitEos eos = eos_;
+  const double* rho = fluid_.rho.data();
+  double *p_out = fluid_.p.data(), *p_rho2 = fluid_.p_rho2.data();
+  for_each_chunk(fluid_.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const double p = eos.pressure(rho[i]);
+      p_out[i] = p;
+      p_rho2[i] = p / (rho[i] * rho[i]);
+    }
   });
 }
 
@@ -206,34 +237,42 @@ void Wcsph<Dim>::compute_pressure() {
 template <int Dim>
 void Wcsph<Dim>::compute_accelerations() {
   PhaseTimer t(phase_seconds_[kAccelerations]);
-  const double m = fluid_.mass;
+  const Kernel<Dim> wp = w_pressure_, wv = w_viscosity_;
+  const double m = fluid_.mass, damping = p_.damping;
   const bool viscous = p_.viscosity > 0.0;  // skip the ∇²W pass when μ = 0
+  const bool seed_form = p_.viscosity_form == ViscosityForm::Seed;
+  const double mu = p_.viscosity;
   const bool walls = boundary_.size() > 0;
-  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    const V xi = fluid_.x[i], vi = fluid_.v[i];
-    const double pi = fluid_.p_rho2[i];
-    V ap{}, av{};
-    for (std::uint32_t k = nbr_.begin(i); k < nbr_.end(i); ++k) {
-      const std::uint32_t j = nbr_.index[k];
-      const V rij = xi - fluid_.x[j];
-      const double r = length(rij);
-      ap -= w_pressure_.gradient(rij, r) * (pi + fluid_.p_rho2[j]);
-      if (viscous) av += (fluid_.v[j] - vi) * (w_viscosity_.laplacian(r) / fluid_.rho[j]);
-    }
-    V a = gravity_ + ap * m;
-    if (p_.damping > 0) a -= vi * p_.damping;
-    if (viscous) a += av * (p_.viscosity_form == ViscosityForm::Seed ? p_.viscosity : p_.viscosity * m / fluid_.rho[i]);
-    if (walls) {
-      V ab{};
-      for (std::uint32_t k = boundary_nbr_.begin(i); k < boundary_nbr_.end(i); ++k) {
-        const std::uint32_t b = boundary_nbr_.index[k];
-        const V rib = xi - boundary_.x[b];
-        ab -= w_pressure_.gradient(rib, length(rib)) * (boundary_.psi[b] * 2.0 * pi);
+  const V g = gravity_;
+  const V *x = fluid_.x.data(), *v = fluid_.v.data();
+  const double *rho = fluid_.rho.data(), *p_rho2 = fluid_.p_rho2.data();
+  const V* xb = boundary_.x.data();
+  const double* psi = boundary_.psi.data();
+  V* a_out = fluid_.a.data();
+  for_each_chunk(fluid_.size(), [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) {
+      const V xi = x[i], vi = v[i];
+      const double pi = p_rho2[i];
+      V ap{}, av{};
+      for (std::uint32_t j : nbr_.row(i)) {
+        const V rij = xi - x[j];
+        const double r = length(rij);
+        ap -= wp.gradient(rij, r) * (pi + p_rho2[j]);
+        if (viscous) av += (v[j] - vi) * (wv.laplacian(r) / rho[j]);
       }
-      a += ab;
+      V a = g + ap * m;
+      if (damping > 0) a -= vi * damping;
+      if (viscous) a += av * (seed_form ? mu : mu * m / rho[i]);
+      if (walls) {
+        V ab{};
+        for (std::uint32_t b : boundary_nbr_.row(i)) {
+          const V rib = xi - xb[b];
+          ab -= wp.gradient(rib, length(rib)) * (psi[b] * 2.0 * pi);
+        }
+        a += ab;
+      }
+      a_out[i] = a;
     }
-    fluid_.a[i] = a;
   });
 }
 
@@ -243,28 +282,30 @@ template <int Dim>
 void Wcsph<Dim>::choose_time_step() {
   dt_ = p_.dt;
   if (p_.time_step == TimeStepRule::Fixed) return;
-  const double v2 = particle_max<double>(
-      static_cast<std::ptrdiff_t>(fluid_.size()),
-      [&](std::ptrdiff_t i) { return length_squared(fluid_.v[static_cast<std::size_t>(i)]); }, 0.0);
-  dt_ = std::min(p_.dt, p_.cfl * p_.h / (eos_.sound_speed() + std::sqrt(v2)));
+  // Per-chunk maxima (max is exact, so any order gives the same v_max).
+  std::vector<double> v2(chunk_count(fluid_.size()), 0.0);
+  for_each_chunk(fluid_.size(), [&](std::size_t b, std::size_t e) {
+    double m = 0.0;
+    for (std::size_t i = b; i < e; ++i) m = std::max(m, length_squared(fluid_.v[i]));
+    v2[b / chunk_size(fluid_.size())] = m;
+  });
+  double v2max = 0.0;
+  for (double m : v2) v2max = std::max(v2max, m);
+  dt_ = std::min(p_.dt, p_.cfl * p_.h / (eos_.sound_speed() + std::sqrt(v2max)));
 }
 
+// The end of the step, one pass over the particles (each is independent here, so the pass
+// gives the same state as four separate loops; measured on the seed 2D block, bench/sph:
+// 55 µs per step as four passes with their reductions, 31 µs as one, on one thread; 68 and
+// 25 µs on two):
+//
 // Symplectic Euler (seed §三(三)7): v ← v + dt a, then x ← x + dt v with the new velocity;
 // the framework's per-component velocity clamp when max_velocity > 0.
-template <int Dim>
-void Wcsph<Dim>::integrate() {
-  PhaseTimer t(phase_seconds_[kIntegrate]);
-  const double dt = dt_, vmax = p_.max_velocity;
-  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    V v = fluid_.v[i] + fluid_.a[i] * dt;
-    if (vmax > 0)
-      for (int a = 0; a < Dim; ++a) v[a] = std::clamp(v[a], -vmax, vmax);
-    fluid_.v[i] = v;
-    fluid_.x[i] += v * dt;
-  });
-}
-
+//
+// Blow-up checks of the integrated state: NaN, runaway kinetic energy. They see the state
+// before the walls act, because a clamp wall would hide an explosion by stopping the
+// particles it throws out (the seed's "particles fly out").
+//
 // Walls of the box:
 //  clamp      seed §三(三)7: a particle past a wall is put back at the wall + eps, and its
 //             normal velocity becomes −restitution × itself (seed: 0; §三(六): −0.7).
@@ -275,63 +316,72 @@ void Wcsph<Dim>::integrate() {
 //             (restitution 0) stays as a guard, because a free-surface particle has p = 0
 //             and feels no wall force: without it such a particle can enter the wall layers,
 //             get compressed there and be thrown out. wall_clamps() counts its uses.
+//
+// Then particles outside the box + margin. A blow-up stops the run with the step, the phase
+// and the cause (never half-written results), in this order: non-finite state, runaway
+// energy, particles out of the domain.
 template <int Dim>
-void Wcsph<Dim>::enforce_walls() {
-  PhaseTimer t(phase_seconds_[kWalls]);
-  const double eps = p_.wall_eps, h = p_.h, att = p_.attenuation;
+void Wcsph<Dim>::integrate() {
+  PhaseTimer t(phase_seconds_[kIntegrate]);
+  const double dt = dt_, vmax = p_.max_velocity, half_m = 0.5 * fluid_.mass;
+  const double eps = p_.wall_eps, h = p_.h, att = p_.attenuation, margin = margin_;
   const double e = p_.walls == WallModel::Particles ? 0.0 : p_.restitution;
   const bool framework = p_.walls == WallModel::Framework;
-  clamped_.assign(fluid_.size(), 0);
-  for_each_particle(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    V& x = fluid_.x[i];
-    V& v = fluid_.v[i];
-    if (framework) {
-      bool near = false;
-      for (int a = 0; a < Dim; ++a) {
-        if (x[a] < box_lo_[a] + h) { v[a] = std::abs(v[a]); near = true; }
-        if (x[a] > box_hi_[a] - h) { v[a] = -std::abs(v[a]); near = true; }
+  const V lo = box_lo_, hi = box_hi_;
+  V *xs = fluid_.x.data(), *vs = fluid_.v.data();
+  const V* as = fluid_.a.data();
+  const double* rho = fluid_.rho.data();
+  struct ChunkResult {
+    double kinetic = 0.0;
+    std::int64_t clamps = 0;
+    bool bad = false, out = false;
+  };
+  std::vector<ChunkResult> results(chunk_count(fluid_.size()));
+  for_each_chunk(fluid_.size(), [&](std::size_t first, std::size_t last) {
+    ChunkResult r;
+    for (std::size_t i = first; i < last; ++i) {
+      V v = vs[i] + as[i] * dt;
+      if (vmax > 0)
+        for (int a = 0; a < Dim; ++a) v[a] = std::clamp(v[a], -vmax, vmax);
+      V x = xs[i] + v * dt;
+      r.bad |= !all_finite(x) || !all_finite(v) || !std::isfinite(rho[i]);
+      r.kinetic += half_m * length_squared(v);
+      if (framework) {
+        bool near = false;
+        for (int a = 0; a < Dim; ++a) {
+          if (x[a] < lo[a] + h) { v[a] = std::abs(v[a]); near = true; }
+          if (x[a] > hi[a] - h) { v[a] = -std::abs(v[a]); near = true; }
+        }
+        if (near) v *= att;
+        for (int a = 0; a < Dim; ++a) x[a] = std::clamp(x[a], lo[a] + h + eps, hi[a] - h - eps);
+      } else {
+        bool clamped = false;
+        for (int a = 0; a < Dim; ++a) {
+          if (x[a] <= lo[a]) { x[a] = lo[a] + eps; if (v[a] < 0) v[a] = -e * v[a]; clamped = true; }
+          if (x[a] >= hi[a]) { x[a] = hi[a] - eps; if (v[a] > 0) v[a] = -e * v[a]; clamped = true; }
+        }
+        r.clamps += clamped;
       }
-      if (near) v *= att;
-      for (int a = 0; a < Dim; ++a) x[a] = std::clamp(x[a], box_lo_[a] + h + eps, box_hi_[a] - h - eps);
-      return;
+      for (int a = 0; a < Dim; ++a) r.out |= x[a] < lo[a] - margin || x[a] > hi[a] + margin;
+      xs[i] = x;
+      vs[i] = v;
     }
-    for (int a = 0; a < Dim; ++a) {
-      if (x[a] <= box_lo_[a]) { x[a] = box_lo_[a] + eps; if (v[a] < 0) v[a] = -e * v[a]; clamped_[i] = 1; }
-      if (x[a] >= box_hi_[a]) { x[a] = box_hi_[a] - eps; if (v[a] > 0) v[a] = -e * v[a]; clamped_[i] = 1; }
-    }
+    results[first / chunk_size(fluid_.size())] = r;
   });
-  for (std::uint8_t c : clamped_) wall_clamps_ += c;
-}
-
-// A blow-up stops the run with the step, the phase and the cause (never half-written
-// results). The energy is checked before the walls act, because a clamp wall would hide an
-// explosion by stopping the particles it throws out (the seed's "particles fly out").
-template <int Dim>
-void Wcsph<Dim>::check_blow_up() {
-  PhaseTimer t(phase_seconds_[kChecks]);
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(fluid_.size());
-  const int bad = particle_max<int>(n, [&](std::ptrdiff_t ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    return !all_finite(fluid_.x[i]) || !all_finite(fluid_.v[i]) || !std::isfinite(fluid_.rho[i]) ? 1 : 0;
-  }, 0);
-  if (bad) throw BlowUpError(steps_, "integrate", "non-finite position, velocity or density");
-  const double ke = kinetic_energy();
-  if (!(ke <= energy_limit_))
-    throw BlowUpError(steps_, "accelerations", "runaway kinetic energy " + std::to_string(ke) + " J > limit " +
+  // Chunk sums in chunk order: the kinetic energy does not depend on the thread count.
+  ChunkResult all;
+  for (const ChunkResult& r : results) {
+    all.kinetic += r.kinetic;
+    all.clamps += r.clamps;
+    all.bad |= r.bad;
+    all.out |= r.out;
+  }
+  if (all.bad) throw BlowUpError(steps_, "integrate", "non-finite position, velocity or density");
+  if (!(all.kinetic <= energy_limit_))
+    throw BlowUpError(steps_, "accelerations", "runaway kinetic energy " + std::to_string(all.kinetic) + " J > limit " +
                                                    std::to_string(energy_limit_) + " J");
-}
-
-template <int Dim>
-void Wcsph<Dim>::check_left_domain() {
-  PhaseTimer t(phase_seconds_[kChecks]);
-  const int out = particle_max<int>(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
-    const V& x = fluid_.x[static_cast<std::size_t>(ii)];
-    for (int a = 0; a < Dim; ++a)
-      if (x[a] < box_lo_[a] - margin_ || x[a] > box_hi_[a] + margin_) return 1;
-    return 0;
-  }, 0);
-  if (out) {
+  wall_clamps_ += all.clamps;
+  if (all.out) {
     // Name the first particle out (serial, only once the run is already lost).
     std::string where;
     for (std::size_t i = 0; i < fluid_.size() && where.empty(); ++i)
@@ -380,8 +430,7 @@ double Wcsph<Dim>::min_pair_distance() const {
   const double neg = particle_max<double>(static_cast<std::ptrdiff_t>(fluid_.size()), [&](std::ptrdiff_t ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     double m = -p_.h;
-    for (std::uint32_t k = nbr_.begin(i); k < nbr_.end(i); ++k)
-      m = std::max(m, -length(fluid_.x[i] - fluid_.x[nbr_.index[k]]));
+    for (std::uint32_t j : nbr_.row(i)) m = std::max(m, -length(fluid_.x[i] - fluid_.x[j]));
     return m;
   }, -p_.h);
   return -neg;

@@ -4,15 +4,21 @@
 // Parameters and defaults: see wcsph_params.h (defaults = the seed's 2D block).
 //
 // One step, in the order of the seed's algorithm (report §三(三) steps 2–7):
+//   (reorder_particles     option reorder_every: Z-order renumbering every k steps)
 //   find_neighbours        uniform grid, counting sort; one list for all passes
 //   compute_density        Eq. (17) with the poly6 kernel (18)/(23) (+ wall particles, Akinci 2012)
 //   compute_pressure       Tait, Eq. (19)
 //   compute_accelerations  pressure (20) with ∇W (21)/(24)/(26), viscosity (22) with ∇²W (25), gravity
 //   choose_time_step       fixed, or CFL dt ≤ λ h / (c0 + v_max)
-//   integrate              symplectic Euler: v += dt a, x += dt v_new
-//   check_blow_up          NaN, runaway kinetic energy → BlowUpError (before the walls act)
-//   enforce_walls          seed clamp with restitution, or the framework's variant
-//   check_left_domain      particles outside the box + margin → BlowUpError
+//   integrate              one pass, per particle (they are independent here):
+//                            symplectic Euler: v += dt a, x += dt v_new
+//                            blow-up check: NaN, runaway kinetic energy (before the walls act)
+//                            walls: seed clamp with restitution, or the framework's variant
+//                            domain check: particles outside the box + margin
+//                          then BlowUpError for the first failed check, in that order
+//
+// Every pass runs over the chunks of the neighbour rows, owner first (particle_loops.h), and
+// writes per-particle or per-chunk results only: the same bits for any thread count.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -29,9 +35,10 @@
 
 namespace lumiflow::sph {
 
-enum Phase { kNeighbours, kDensity, kPressure, kAccelerations, kIntegrate, kWalls, kChecks, kPhaseCount };
-inline constexpr std::array<const char*, kPhaseCount> kPhaseNames = {
-    "neighbours", "density", "pressure", "accelerations", "integrate", "walls", "checks"};
+// Timed phases; "integrate" includes the blow-up checks and the walls (one pass).
+enum Phase { kNeighbours, kDensity, kPressure, kAccelerations, kIntegrate, kPhaseCount };
+inline constexpr std::array<const char*, kPhaseCount> kPhaseNames = {"neighbours", "density", "pressure",
+                                                                      "accelerations", "integrate"};
 
 template <int Dim>
 class Wcsph {
@@ -77,15 +84,13 @@ class Wcsph {
 
  private:
   void init(std::vector<V> x, std::vector<V> v);
+  void reorder_particles();
   void find_neighbours();
   void compute_density();
   void compute_pressure();
   void compute_accelerations();
   void choose_time_step();
   void integrate();
-  void enforce_walls();
-  void check_blow_up();
-  void check_left_domain();
 
   WcsphParams p_;
   ParticleSet<Dim> fluid_;
@@ -101,7 +106,6 @@ class Wcsph {
   double time_ = 0.0, dt_ = 0.0;
   std::int64_t steps_ = 0;
   std::int64_t wall_clamps_ = 0;
-  std::vector<std::uint8_t> clamped_;
   std::array<double, kPhaseCount> phase_seconds_{};
 };
 

@@ -41,6 +41,8 @@ void WcsphParams::read_fields(ParamReader& r) {
   r.get("restitution", restitution).get("attenuation", attenuation).get("wall_eps", wall_eps);
   r.get_enum("boundary_volume", boundary_volume, {{"lattice", BoundaryVolume::Lattice}, {"akinci", BoundaryVolume::Akinci}});
   r.get("boundary_layers", boundary_layers).get("kinetic_limit", kinetic_limit);
+  r.get("reorder_every", reorder_every);
+  r.get_enum("reorder_order", reorder_order, {{"morton", ReorderOrder::Morton}, {"cells", ReorderOrder::Cells}});
 }
 
 double WcsphParams::pressure_b() const {
@@ -81,6 +83,7 @@ void WcsphParams::validate(const ParamReader& r) const {
   r.check("damping", damping >= 0, "a non-negative drag rate in 1/s");
   r.check("max_velocity", max_velocity >= 0, "a non-negative velocity clamp (0 = off)");
   r.check("kinetic_limit", kinetic_limit > 1, "a factor above 1");
+  r.check("reorder_every", reorder_every >= 0, "a non-negative number of steps (0 = off)");
   r.check("gravity", gravity.size() == d, "a vector of dim components");
   if (pressure_scale == PressureScale::Stiffness) r.check("stiffness", stiffness > 0, "a positive stiffness B in Pa");
   else r.check("sound_speed", sound_speed > 0, "a positive speed of sound in m/s");

@@ -49,6 +49,17 @@
 // Blow-up
 //   kinetic_limit  100      kinetic energy may not exceed this factor × (initial kinetic +
 //                           the potential energy of the box height)
+// Memory order
+//   reorder_every  0        > 0: every that many steps (from the first) the fluid particles are
+//                           renumbered by their grid cells, and the wall particles once at the
+//                           start, so that neighbours are near in memory. Off by default:
+//                           renumbering changes the summation order, so the results differ in
+//                           the last bits from the unreordered run (they are still the same for
+//                           any thread count); ParticleSet::id keeps each particle's original index.
+//   reorder_order  "morton" the cells in Z-order (Morton: coordinate bits interleaved) | "cells":
+//                           in the grid's own order (x fastest), which the neighbour scans follow
+//                           (from a random order 7–11 % faster than Z-order, bench/sph
+//                           BM_WcsphStepDamBreak3D100kScrambled*)
 #pragma once
 #include <string>
 #include <vector>
@@ -64,6 +75,7 @@ enum class MassRule { Volume, Lattice };
 enum class TimeStepRule { Fixed, Cfl };
 enum class WallModel { Clamp, Framework, Particles };
 enum class BoundaryVolume { Lattice, Akinci };
+enum class ReorderOrder { Morton, Cells };
 
 struct FluidBlock {
   std::vector<double> lo, hi, velocity;
@@ -105,6 +117,9 @@ struct WcsphParams {
   BoundaryVolume boundary_volume = BoundaryVolume::Lattice;
 
   double kinetic_limit = 100.0;
+
+  int reorder_every = 0;
+  ReorderOrder reorder_order = ReorderOrder::Morton;
 
   // Reads the keys present (absent keys keep their values): called for the scene file and
   // then for the experiment's overrides. Does not call finish().
