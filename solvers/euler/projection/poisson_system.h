@@ -129,9 +129,6 @@ struct PoissonLevel {
     }
   }
 
-  // Σ_a w (x_{c+s} + x_{c-s}) at c: the off-diagonal part of the stencil.
-  double neighbour_sum(const double* x, std::ptrdiff_t c) const { return Stencil(*this).sum(x, c); }
-
   // The stencil with its arrays hoisted into locals (the hot loops use this): the
   // diagonal, its inverse and the neighbour sum at cell c.
   struct Stencil {
