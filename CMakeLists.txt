@@ -28,6 +28,18 @@ option(LUMIFLOW_BUILD_BENCH "Build the Google Benchmark programs" ON)
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
 # GCC 12 reports false positives of these two inside nlohmann-json and libstdc++ headers.
 add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
+# Vector width: the build machine's own instruction set (AVX2/AVX-512 where it has them), as
+# every build here runs where it was built. Results are the same bits either way: with no
+# contraction and no fast-math each lane does the IEEE operations the scalar code does, and
+# the goldens are checked on both. The wide BVH is 8-wide with AVX, 4-wide without.
+option(LUMIFLOW_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+if(LUMIFLOW_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native LUMIFLOW_HAS_MARCH_NATIVE)
+  if(LUMIFLOW_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 if(LUMIFLOW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

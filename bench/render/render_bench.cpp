@@ -130,6 +130,40 @@ void BM_SecondaryRays(benchmark::State& st) {
   st.SetLabel(kSceneNames[st.range(0)]);
 }
 
+// Where a BVH starts to pay: range(0) primitives (a Cornell-like mix: a third spheres, a
+// third parallelograms, a third triangles, random in a unit box seen from outside), range(1)
+// the accelerator; 250×250 primary rays, one thread. Scene::prepare's automatic threshold
+// (bvh_min_primitives) comes from this crossover.
+void BM_AccelCrossover(benchmark::State& st) {
+  const int n = int(st.range(0));
+  Scene s;
+  s.add_material(Material{});
+  Rng rng(3);
+  auto rnd = [&](double a, double b) { return Vec3{rng.uniform(a, b), rng.uniform(a, b), rng.uniform(a, b)}; };
+  for (int i = 0; i < n; ++i) {
+    const Vec3 c = rnd(-1, 1);
+    if (i % 3 == 0) s.add_sphere({c, rng.uniform(0.05, 0.3)}, 0);
+    else if (i % 3 == 1) s.add_parallelogram(Parallelogram::make(c, rnd(-0.4, 0.4), rnd(-0.4, 0.4), {0, 0, 1}), 0);
+    else s.add_triangle(Triangle::from_vertices(c, c + rnd(-0.4, 0.4), c + rnd(-0.4, 0.4)), 0);
+  }
+  s.camera.position = {0, 0, -4};
+  s.camera.look_at = {0, 0, 0};
+  s.prepare(Accel(st.range(1)));
+  const Camera cam(s.camera);
+  std::int64_t rays = 0, hits = 0;
+  for (auto _ : st) {
+    for (int y = 0; y < 250; ++y)
+      for (int x = 0; x < 250; ++x) {
+        SurfaceHit h;
+        hits += s.intersect(cam.shoot(x / 250.0, y / 250.0), 1e-3, kInfinity, h);
+        ++rays;
+      }
+  }
+  benchmark::DoNotOptimize(hits);
+  st.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
+  st.SetLabel(s.uses_bvh() ? "bvh" : "linear");
+}
+
 void BM_BvhBuild(benchmark::State& st) {
   const auto tris = uv_sphere({0, 0, 0}, 1.0, 224, 224);
   std::vector<Aabb> boxes;
@@ -205,6 +239,8 @@ constexpr int kAuto = int(Accel::Auto), kBvh = int(Accel::Bvh), kNone = int(Acce
 BENCHMARK(BM_PrimaryRays)->Args({0, kNone})->Args({0, kBvh})->Args({1, kNone})->Args({1, kBvh})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShadowRays)->Args({0, kAuto})->Args({1, kAuto})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SecondaryRays)->Args({1, kAuto})->Args({2, kAuto})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AccelCrossover)
+    ->ArgsProduct({{4, 8, 12, 16, 24, 32, 64}, {kNone, kBvh}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BvhBuild)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Frame)
     ->Args({0, 1, kAuto})->Args({0, 2, kAuto})->Args({0, 2, kNone})

@@ -1,9 +1,13 @@
 // Closed-form intersection oracles and BVH = brute force.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+
 #include "core/rng.h"
 #include "render/geometry/bvh.h"
 #include "render/geometry/shapes.h"
+#include "render/geometry/triangle_pair.h"
 #include "render/scene/scene.h"
 
 namespace lumiflow::render {
@@ -92,6 +96,77 @@ TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
   EXPECT_GT(hits, 5000);
 }
 
+// The two-lane test returns what the scalar test returns, bit for bit, hit or miss: random
+// rays at random triangles, rays parallel to them (zero determinant), and t bounds that cut
+// hits off.
+TEST(TrianglePair, EqualsTheScalarTestBitForBit) {
+  Rng rng(21);
+  std::vector<Triangle> tris;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 c = rnd(rng, -1, 1);
+    tris.push_back(Triangle::from_vertices(c, c + rnd(rng, -1, 1), c + rnd(rng, -1, 1)));
+  }
+  TriangleSoA soa;
+  soa.assign(tris);
+  int hits = 0, parallel = 0;
+  for (int i = 0; i + 1 < static_cast<int>(tris.size()); ++i) {
+    for (int k = 0; k < 20; ++k) {
+      Ray r{rnd(rng, -3, 3), normalize(rnd(rng, -1, 1))};
+      if (k % 2 == 1) {  // aimed at either triangle, near and across its edges
+        const Triangle& t = tris[static_cast<std::size_t>(i + k / 2 % 2)];
+        const double u = rng.uniform(-0.1, 1.1), v = rng.uniform(-0.1, 1.1 - u);
+        r.d = normalize(t.v0 + u * t.e1 + v * t.e2 - r.o);
+      }
+      if (k == 0) {  // in the plane of triangle i: det = 0 in lane 0
+        const Triangle& t = tris[static_cast<std::size_t>(i)];
+        r = {t.v0 - t.e1, t.e1};
+        ++parallel;
+      }
+      const double t_max = k % 3 == 0 ? rng.uniform(0.0, 4.0) : kInfinity;
+      double pair[2];
+      intersect_triangle_pair(soa, i, r, 1e-9, t_max, pair);
+      for (int l = 0; l < 2; ++l) {
+        const double scalar = intersect_triangle(tris[static_cast<std::size_t>(i + l)], r, 1e-9, t_max);
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(scalar > 0.0 ? scalar : -1.0), std::bit_cast<std::uint64_t>(pair[l]))
+            << "triangle " << i + l << " ray " << k;
+        hits += scalar > 0.0;
+      }
+    }
+  }
+  EXPECT_GT(hits, 5000);
+  EXPECT_GT(parallel, 1000);
+}
+
+// A triangle-only scene takes the mesh path (paired leaf tests): still the brute-force hits
+// and occlusions.
+TEST(Bvh, MeshHitsEqualBruteForce) {
+  Rng rng(17);
+  Scene brute, fast;
+  for (Scene* s : {&brute, &fast}) s->add_material(Material{});
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 c = rnd(rng, -4, 4);
+    const auto t = Triangle::from_vertices(c, c + rnd(rng, -0.5, 0.5), c + rnd(rng, -0.5, 0.5));
+    brute.add_triangle(t, 0);
+    fast.add_triangle(t, 0);
+  }
+  brute.prepare(Accel::None);
+  fast.prepare(Accel::Bvh);
+  int hits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Ray r{rnd(rng, -6, 6), normalize(rnd(rng, -1, 1))};
+    SurfaceHit a, b;
+    const bool ha = brute.intersect(r, 1e-9, kInfinity, a), hb = fast.intersect(r, 1e-9, kInfinity, b);
+    ASSERT_EQ(ha, hb) << i;
+    const double tmax = rng.uniform(0.0, 8.0);
+    ASSERT_EQ(brute.occluded(r, 1e-9, tmax), fast.occluded(r, 1e-9, tmax)) << i;
+    if (!ha) continue;
+    ++hits;
+    ASSERT_EQ(a.t, b.t) << i;
+    ASSERT_EQ(a.n, b.n) << i;
+  }
+  EXPECT_GT(hits, 5000);
+}
+
 // Coincident primitives (the same triangle twice, with different materials) hit at exactly
 // the same t: the BVH must report the one first in the scene, as the linear loop does,
 // whatever order its traversal meets them in.
@@ -136,7 +211,7 @@ TEST(Bvh, AutoBuildsOnlyWhenItPays) {
   one.prepare();
   EXPECT_FALSE(one.uses_bvh());  // one object: no acceleration structure
   Scene many = one;
-  for (int i = 0; i < 10; ++i) many.add_sphere({{3.0 * i, 0, 0}, 1.0}, 0);
+  for (int i = 0; i < 15; ++i) many.add_sphere({{3.0 * i, 0, 0}, 1.0}, 0);
   many.prepare();
   EXPECT_TRUE(many.uses_bvh());
   SurfaceHit h;

@@ -6,7 +6,7 @@
 // integrator "whitted", width/height 0 (the scene's), spp 1, filter, whitted_variant
 // "exact", path_variant "default", max_depth (50 Whitted / 4 path), min_weight 1e-4,
 // sampler, nee, t_min, roulette "none" (+ roulette_stop_p 1e-4, roulette_q 0.25,
-// roulette_min_depth 3), accel "auto", bvh_min_primitives 8.
+// roulette_min_depth 3), accel "auto", bvh_min_primitives 16.
 //
 // Outputs: image "image" (linear radiance; PNG with NRenderer's clamp + sqrt gamma; with
 // its variance when spp > 1); metrics rays_* (deterministic counts), mean_radiance,

@@ -110,7 +110,7 @@ void Bvh::build(const std::vector<Aabb>& boxes, const BvhBuildParams& params) {
 
 }  // namespace lumiflow::render
 
-// ---- The four-wide collapse (wide_bvh.h) ----
+// ---- The wide collapse (wide_bvh.h) ----
 namespace lumiflow::render {
 namespace {
 
@@ -126,8 +126,8 @@ struct Collapser {
   // Writes the wide node for the children of binary interior node `b` (or for the single
   // leaf `b` at the root) and returns its index.
   int collapse(int b) {
-    // Step 1: open the largest interior child until four children (or only leaves) remain.
-    int kids[4];
+    // Step 1: open the largest interior child until kWidth children (or only leaves) remain.
+    int kids[kWidth];
     int k = 0;
     const BvhNode& n = bin[static_cast<std::size_t>(b)];
     if (n.leaf()) {
@@ -136,7 +136,7 @@ struct Collapser {
       kids[k++] = b + 1;
       kids[k++] = n.offset;
     }
-    while (k < 4) {
+    while (k < kWidth) {
       int best = -1;
       double best_area = -1.0;
       for (int i = 0; i < k; ++i) {
@@ -151,7 +151,7 @@ struct Collapser {
     // Step 2: fill the slots; interior children recurse after this node is placed.
     const int self = static_cast<int>(wide.size());
     wide.emplace_back();
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < kWidth; ++i) {
       WideNode& w = wide[static_cast<std::size_t>(self)];
       if (i >= k) {
         for (int a = 0; a < 3; ++a) { w.bounds[a][i] = INFINITY; w.bounds[3 + a][i] = -INFINITY; }

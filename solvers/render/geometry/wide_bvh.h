@@ -1,6 +1,6 @@
-// Four-wide BVH for traversal: the binary SAH tree (bvh.h) collapsed so that each node holds
-// up to four child boxes, stored as structure-of-arrays floats and tested against a ray in
-// one 4-wide slab test (Ernst & Greiner 2008, "Multi bounding volume hierarchies"; Wald,
+// Wide BVH for traversal: the binary SAH tree (bvh.h) collapsed so that each node holds up
+// to kWidth child boxes, stored as structure-of-arrays floats and tested against a ray in
+// one kWidth-wide slab test (Ernst & Greiner 2008, "Multi bounding volume hierarchies"; Wald,
 // Benthin & Boulos 2008, "Getting rid of packets"). Leaves are not nodes: a child slot is
 // either an interior node or a run of primitives, so a leaf costs no extra memory fetch.
 //
@@ -19,6 +19,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <utility>
 #include <vector>
 
 #include "render/geometry/bvh.h"
@@ -30,21 +32,48 @@
 
 namespace lumiflow::render {
 
-using Float4 = float __attribute__((vector_size(16)));
+// Children per node: 8 where the target has 8-lane float vectors (AVX), else 4. Traversal
+// is bound by the latency of the chain node → mask → child, so fewer, wider levels pay
+// (sphere100k primary rays: 7.4 nodes per ray instead of 10.8, 48 instead of 57 ms per
+// 500² frame); without AVX an 8-lane node spills the ray's 18 registers and is slower.
+#if defined(__AVX__)
+inline constexpr int kWidth = 8;
+#else
+inline constexpr int kWidth = 4;
+#endif
+using FloatW = float __attribute__((vector_size(4 * kWidth)));
+using IntW = std::int32_t __attribute__((vector_size(4 * kWidth)));
 
 struct WideNode {
   // bounds[a] = lower faces on axis a, bounds[3 + a] = upper faces, one lane per child.
   // An empty slot has lower = +∞, upper = −∞: no ray meets it.
-  Float4 bounds[6];
-  std::int32_t ref[4];    // interior: node index; leaf: first primitive (in order() order)
-  std::int32_t count[4];  // > 0: leaf with that many primitives; 0: interior; −1: empty slot
+  FloatW bounds[6];
+  std::int32_t ref[kWidth];    // interior: node index; leaf: first primitive (in order() order)
+  std::int32_t count[kWidth];  // > 0: leaf with that many primitives; 0: interior; −1: empty slot
 };
 
-// Per-ray constants of the 4-wide slab test.
+// The sign bits of a lane comparison as a kWidth-bit mask.
+[[gnu::always_inline]] inline unsigned lane_mask(const IntW& m) {
+#if defined(__SSE__)
+  unsigned bits = 0;
+  for (int q = 0; q < kWidth / 4; ++q) {
+    __m128 part;
+    std::memcpy(&part, reinterpret_cast<const char*>(&m) + 16 * q, 16);
+    bits |= static_cast<unsigned>(_mm_movemask_ps(part)) << (4 * q);
+  }
+  return bits;
+#else
+  unsigned bits = 0;
+  for (int l = 0; l < kWidth; ++l) bits |= static_cast<unsigned>(m[l] & 1) << l;
+  return bits;
+#endif
+}
+
+// Per-ray constants of the wide slab test.
 struct WideRay {
-  Float4 inv[3];            // 1/d per axis, broadcast
-  Float4 org_near[3];       // origin for the near planes, moved by the rounding bound
-  Float4 org_far[3];        // origin for the far planes
+  FloatW inv[3];            // 1/d per axis, broadcast
+  FloatW org_near[3];       // origin for the near planes, moved by the rounding bound
+  FloatW org_far[3];        // origin for the far planes
   int near_plane[3], far_plane[3];  // indices into WideNode::bounds
 
   explicit WideRay(const Ray& r) {
@@ -56,36 +85,31 @@ struct WideRay {
       const float pad = static_cast<float>(std::fabs(r.o[a]) * 0x1p-22) + 1e-30f;
       const float s = neg ? -1.0f : 1.0f;
       const float inv_f = static_cast<float>(inv_d);
-      inv[a] = Float4{inv_f, inv_f, inv_f, inv_f};
+      inv[a] = inv_f - FloatW{};
       const float on = o + s * pad, of = o - s * pad;
-      org_near[a] = Float4{on, on, on, on};
-      org_far[a] = Float4{of, of, of, of};
+      org_near[a] = on - FloatW{};
+      org_far[a] = of - FloatW{};
       near_plane[a] = neg ? 3 + a : a;
       far_plane[a] = neg ? a : 3 + a;
     }
   }
 
-  // Lanes whose box the ray meets within [t_min, t_max], as a 4-bit mask; t_near gets the
-  // entry distances.
-  [[gnu::always_inline]] int hit(const WideNode& n, float t_min, float t_max, Float4& t_near) const {
+  // Lanes whose box the ray meets within [t_min, t_max], as a kWidth-bit mask; t_near gets
+  // the entry distances.
+  [[gnu::always_inline]] unsigned hit(const WideNode& n, float t_min, float t_max, FloatW& t_near) const {
     constexpr float kGrow = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
-    Float4 lo = Float4{t_min, t_min, t_min, t_min};
-    Float4 hi = Float4{t_max, t_max, t_max, t_max};
+    FloatW lo = t_min - FloatW{};
+    FloatW hi = t_max - FloatW{};
     for (int a = 0; a < 3; ++a) {
-      const Float4 t0 = (n.bounds[near_plane[a]] - org_near[a]) * inv[a];
-      const Float4 t1 = (n.bounds[far_plane[a]] - org_far[a]) * inv[a];
+      const FloatW t0 = (n.bounds[near_plane[a]] - org_near[a]) * inv[a];
+      const FloatW t1 = (n.bounds[far_plane[a]] - org_far[a]) * inv[a];
       // NaN (0 · ∞ on a slab face) keeps the previous bound.
       lo = t0 > lo ? t0 : lo;
       hi = t1 < hi ? t1 : hi;
     }
     hi *= kGrow;  // after the min: one product instead of three, the same bound
     t_near = lo;
-#if defined(__SSE__)
-    return _mm_movemask_ps(reinterpret_cast<__m128>(lo <= hi));
-#else
-    const auto m = lo <= hi;
-    return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
-#endif
+    return lane_mask(lo <= hi);
   }
 };
 
@@ -125,35 +149,45 @@ class WideBvh {
     int sp = 0;
     Entry cur{0, 0, 0.0f};
     for (;;) {
-      if (cur.count > 0) {
-        hit(cur.ref, cur.count, t_max);
-        tmax_f = float_above(t_max);
-      } else {
+      // Descend: from each interior node go on to the nearest child met, the others onto
+      // the stack. One child met (about half the nodes of a mesh) and two (a quarter) take
+      // no loop; three or four are insertion-sorted.
+      while (cur.count == 0) {
         const WideNode& n = nodes_[static_cast<std::size_t>(cur.ref)];
-        Float4 t_near;
-        int mask = ray.hit(n, tmin_f, tmax_f, t_near);
-        if (mask != 0) {
-          // Gather the children met, sorted by entry distance (insertion sort of ≤ 4; one
-          // or two, the common cases, need at most one comparison).
-          const int first = __builtin_ctz(static_cast<unsigned>(mask));
-          mask &= mask - 1;
-          Entry met[4];
-          met[0] = Entry{n.ref[first], n.count[first], t_near[first]};
-          int k = 1;
-          while (mask != 0) {
-            const int lane = __builtin_ctz(static_cast<unsigned>(mask));
-            mask &= mask - 1;
-            const Entry e{n.ref[lane], n.count[lane], t_near[lane]};
-            int j = k++;
-            while (j > 0 && met[j - 1].t > e.t) { met[j] = met[j - 1]; --j; }
-            met[j] = e;
-          }
-          // Farther ones on the stack (farthest deepest), the nearest now.
-          for (int j = k - 1; j > 0; --j) stack[sp++] = met[j];
-          cur = met[0];
+        FloatW t_near;
+        unsigned mask = ray.hit(n, tmin_f, tmax_f, t_near);
+        if (mask == 0) goto pop;
+        const int l0 = __builtin_ctz(mask);
+        mask &= mask - 1;
+        Entry e0{n.ref[l0], n.count[l0], t_near[l0]};
+        if (mask == 0) { cur = e0; continue; }
+        const int l1 = __builtin_ctz(mask);
+        mask &= mask - 1;
+        Entry e1{n.ref[l1], n.count[l1], t_near[l1]};
+        if (e1.t < e0.t) std::swap(e0, e1);
+        if (mask == 0) {
+          stack[sp++] = e1;
+          cur = e0;
           continue;
         }
+        Entry met[kWidth] = {e0, e1};
+        int k = 2;
+        while (mask != 0) {
+          const int lane = __builtin_ctz(mask);
+          mask &= mask - 1;
+          const Entry e{n.ref[lane], n.count[lane], t_near[lane]};
+          int j = k++;
+          while (j > 0 && met[j - 1].t > e.t) { met[j] = met[j - 1]; --j; }
+          met[j] = e;
+        }
+        // Farther ones on the stack (farthest deepest), the nearest now.
+        for (int j = k - 1; j > 0; --j) stack[sp++] = met[j];
+        cur = met[0];
       }
+      // A leaf: its primitives, then the closest hit bounds what is left on the stack.
+      hit(cur.ref, cur.count, t_max);
+      tmax_f = float_above(t_max);
+    pop:
       // Pop, dropping entries that start beyond the closest hit found so far.
       for (;;) {
         if (sp == 0) return;
@@ -174,8 +208,8 @@ class WideBvh {
     stack[sp++] = 0;
     while (sp > 0) {
       const WideNode& n = nodes_[static_cast<std::size_t>(stack[--sp])];
-      Float4 t_near;
-      int mask = ray.hit(n, tmin_f, tmax_f, t_near);
+      FloatW t_near;
+      unsigned mask = ray.hit(n, tmin_f, tmax_f, t_near);
       while (mask != 0) {
         const int lane = __builtin_ctz(static_cast<unsigned>(mask));
         mask &= mask - 1;
@@ -190,9 +224,9 @@ class WideBvh {
   }
 
  private:
-  // Each level pushes at most 3 entries and the binary tree is at most 61 deep (bvh.cpp), so
-  // the collapsed tree (depth ≤ 61) never needs more than 3·61 + 1.
-  static constexpr int kStackSize = 3 * 61 + 4;
+  // Each level pushes at most kWidth − 1 entries and the binary tree is at most 61 deep
+  // (bvh.cpp), so the collapsed tree (depth ≤ 61) never needs more than (kWidth − 1)·61 + 1.
+  static constexpr int kStackSize = (kWidth - 1) * 61 + 4;
   std::vector<WideNode> nodes_;
 };
 

@@ -13,7 +13,7 @@
 //   whitted_variant "exact"|"seed", max_depth (whitted 50, path 4), min_weight 1e-4, feature_skips true,
 //   path_variant "default"|"seed", sampler "cosine"|"uniform" (seed: uniform),
 //   nee (seed: false), mis (true), t_min, roulette, roulette_stop_p, roulette_q, roulette_min_depth,
-//   accel "auto"|"bvh"|"none", bvh_min_primitives 8
+//   accel "auto"|"bvh"|"none", bvh_min_primitives 16 (scene.h: the measured crossover)
 #pragma once
 #include <cstdint>
 #include <string>
@@ -34,7 +34,7 @@ struct RenderSettings {
   WhittedParams whitted;
   PathParams path;
   Accel accel = Accel::Auto;
-  int bvh_min_primitives = 8;
+  int bvh_min_primitives = 16;
 
   // Reads the keys above from `r` (does not call finish()).
   void read(ParamReader& r);

@@ -86,9 +86,11 @@ void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
     parallelograms = std::move(par);
     bvh_.build(binary);  // leaves now index the reordered primitives directly
     triangles_only_ = triangles.size() == primitives.size();
+    if (triangles_only_) triangle_pairs_.assign(triangles); else triangle_pairs_.clear();
   } else {
     bvh_ = WideBvh{};
     triangles_only_ = false;
+    triangle_pairs_.clear();
     scene_rank_.clear();
   }
 }
@@ -146,16 +148,25 @@ bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit)
   int best = -1;
   double t_best = t_max;
   auto consider = [&](int prim, double t, double& tm) {
-    if (t > t_min && (t < tm || (best >= 0 && scene_rank_[static_cast<std::size_t>(prim)] <
-                                                  scene_rank_[static_cast<std::size_t>(best)]))) {
+    if (t > t_min && (t < tm || (t == tm && best >= 0 &&
+                                 scene_rank_[static_cast<std::size_t>(prim)] < scene_rank_[static_cast<std::size_t>(best)]))) {
       tm = t;
       best = prim;
     }
   };
   if (use_bvh_ && triangles_only_) {
-    // A mesh: in leaf order primitive i is triangle i, so no dispatch on the kind.
+    // A mesh: in leaf order primitive i is triangle i, so no dispatch on the kind, and
+    // triangles are tested two at a time (the second against the t_max the first saw, which
+    // `consider` then checks against the updated one).
     bvh_.closest(r, t_min, t_best, [&](int first, int count, double& tm) {
-      for (int prim = first; prim < first + count; ++prim)
+      int prim = first;
+      for (; prim + 1 < first + count; prim += 2) {
+        double t[2];
+        intersect_triangle_pair(triangle_pairs_, prim, r, t_min, next_up(tm), t);
+        consider(prim, t[0], tm);
+        consider(prim + 1, t[1], tm);
+      }
+      if (prim < first + count)
         consider(prim, intersect_triangle(triangles[static_cast<std::size_t>(prim)], r, t_min, next_up(tm)), tm);
     });
   } else if (use_bvh_) {
@@ -174,6 +185,17 @@ bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit)
 }
 
 bool Scene::occluded(const Ray& r, double t_min, double t_max) const {
+  if (use_bvh_ && triangles_only_)
+    return bvh_.any(r, t_min, t_max, [&](int first, int count) {
+      int prim = first;
+      for (; prim + 1 < first + count; prim += 2) {
+        double t[2];
+        intersect_triangle_pair(triangle_pairs_, prim, r, t_min, t_max, t);
+        if (t[0] > t_min || t[1] > t_min) return true;
+      }
+      return prim < first + count &&
+             intersect_triangle(triangles[static_cast<std::size_t>(prim)], r, t_min, t_max) > t_min;
+    });
   if (use_bvh_)
     return bvh_.any(r, t_min, t_max, [&](int first, int count) {
       for (int prim = first; prim < first + count; ++prim)

@@ -2,7 +2,11 @@
 // structure chosen for its size.
 //
 // Parameters (defaults): accel "auto" — a BVH (SAH) when the scene has at least
-// bvh_min_primitives (8) primitives, otherwise a linear loop; "bvh" and "none" force one.
+// bvh_min_primitives (16) primitives, otherwise a linear loop; "bvh" and "none" force one.
+// The threshold is the measured crossover on enclosures (bench/render BM_PrimaryRays: the
+// 10-primitive ray_cast_cornel box is faster in a loop, the 16-primitive path_tracing_cornel
+// breaks even), where every ray meets several overlapping walls; scattered primitives
+// (BM_AccelCrossover) pay from 4 on, so "bvh" is the better choice there.
 // `features` records what the scene needs (any dielectric → refraction rays; any
 // specular/mirror → reflection recursion) so that integrators skip what is not needed.
 #pragma once
@@ -10,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "render/geometry/triangle_pair.h"
 #include "render/geometry/wide_bvh.h"
 #include "render/geometry/shapes.h"
 #include "render/scene/camera.h"
@@ -63,7 +68,7 @@ class Scene {
 
   // Must be called after the last primitive is added and before rendering. With a BVH the
   // primitives are reordered into leaf order (primitive ids change).
-  void prepare(Accel accel = Accel::Auto, int bvh_min_primitives = 8, BvhBuildParams bvh = {});
+  void prepare(Accel accel = Accel::Auto, int bvh_min_primitives = 16, BvhBuildParams bvh = {});
   bool uses_bvh() const { return use_bvh_; }
   const WideBvh& bvh() const { return bvh_; }
   const SceneFeatures& features() const { return features_; }
@@ -81,6 +86,7 @@ class Scene {
   WideBvh bvh_;  // built from the binary SAH tree, which is not kept
   bool use_bvh_ = false;
   bool triangles_only_ = false;  // with the BVH: primitive i is triangles[i]
+  TriangleSoA triangle_pairs_;   // with triangles_only_: the triangles for the paired leaf test
   std::vector<int> scene_rank_;  // with the BVH: primitive i's index before reordering (ties)
   SceneFeatures features_;
   void fill_hit(int prim, const Ray& r, double t, SurfaceHit& hit) const;
