@@ -143,9 +143,10 @@ TEST(ScnImporter, ErrorsNameFileAndLine) {
   }
 }
 
-// The .scn files and their JSON transcriptions (effective values) render the same image.
+// The .scn files (the course's own, as distributed) and their JSON transcriptions (effective
+// values in double precision) render the same image.
 TEST(ScnImporter, ScnAndJsonTranscriptionsAgree) {
-  for (const char* base : {"ray_cast_cornel", "path_tracing_cornel"}) {
+  for (const char* base : {"ray_cast_cornel", "path_tracing_cornel", "pt_glass"}) {
     Scene a = load_scene(kScenes / (std::string(base) + ".scn"));
     Scene b = load_scene(kScenes / (std::string(base) + ".json"));
     a.prepare();
