@@ -13,13 +13,15 @@
 
 namespace lumiflow {
 
-Image::Image(int width, int height, int channels, float fill)
+Image::Image(int width, int height, int channels, Uninitialized)
     : width_(width), height_(height), channels_(channels) {
   if (width < 0 || height < 0 || channels < 1 || channels > 4)
     throw std::invalid_argument("Image: bad shape");
-  data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
-                   static_cast<std::size_t>(channels),
-               fill);
+  data_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels));
+}
+
+Image::Image(int width, int height, int channels, float fill) : Image(width, height, channels, Uninitialized{}) {
+  std::fill(data_.begin(), data_.end(), fill);
 }
 
 namespace {

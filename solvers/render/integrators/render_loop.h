@@ -37,7 +37,8 @@ struct RenderOutput {
 // y = 0 is the top row.
 template <class F>
 RenderOutput render_image(int width, int height, int spp, std::uint64_t seed, F&& sample, int tile = 16) {
-  RenderOutput out{Image(width, height, 3), Image(width, height, 3), {}};
+  // Every value is written below, by the thread that renders its tile.
+  RenderOutput out{Image(width, height, 3, Image::Uninitialized{}), Image(width, height, 3, Image::Uninitialized{}), {}};
   const int tx = (width + tile - 1) / tile, ty = (height + tile - 1) / tile;
   std::vector<RayCounts> counts(static_cast<std::size_t>(tx) * static_cast<std::size_t>(ty));
   parallel_for_dynamic(static_cast<std::ptrdiff_t>(tx) * ty, [&](std::ptrdiff_t t) {
