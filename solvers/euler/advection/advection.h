@@ -88,12 +88,29 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
     }
     c[0] = box.lo[0];
     std::ptrdiff_t id = layout.index(c);
+    // The velocity components along this row (the Euler back-trace samples them at the row's
+    // own positions): their lattice coordinates off the row axis are shared by the row.
+    RVec<Dim> x_row;
+    for (int a = 0; a < Dim; ++a) x_row[a] = (c[a] + layout.offset[a]) * vel.h;
+    RowLinearSampler<Dim> row_velocity[Dim];
+    if (backtrace == Backtrace::Euler)
+      for (int a = 0; a < Dim; ++a)
+        if (a != own_axis) row_velocity[a] = RowLinearSampler<Dim>(vel.vel[a], x_row, inv_h);
+    const RVec<Dim> domain = vel.domain_size();
     for (int i = 0; i < nx; ++i, ++id) {
       c[0] = box.lo[0] + i;
-      RVec<Dim> x;
-      for (int a = 0; a < Dim; ++a) x[a] = (c[a] + layout.offset[a]) * vel.h;
+      RVec<Dim> x = x_row;
+      x[0] = (c[0] + layout.offset[0]) * vel.h;
       const double own = own_axis >= 0 ? vel.vel[own_axis].data[static_cast<std::size_t>(id)] : 0.0;
-      const RVec<Dim> from = departure_point(vel, x, dt, backtrace, own_axis, own);
+      RVec<Dim> from;
+      if (backtrace == Backtrace::Euler) {
+        // departure_point's Euler step, with the row's samplers.
+        RVec<Dim> u;
+        for (int a = 0; a < Dim; ++a) u[a] = a == own_axis ? own : row_velocity[a].at(x[0], inv_h);
+        from = clamp_to_domain(x - dt * u, domain);
+      } else {
+        from = departure_point(vel, x, dt, backtrace, own_axis, own);
+      }
       // One stencil for all the fields (they share the layout).
       if (interp == Interpolation::Linear) {
         const LinearStencil<Dim> st(layout, from, inv_h);

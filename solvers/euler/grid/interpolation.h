@@ -34,6 +34,7 @@ struct LinearStencil {
   std::ptrdiff_t base = 0;
   std::ptrdiff_t step[Dim];
   double t[Dim];
+  LinearStencil() = default;
   LinearStencil(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
     std::ptrdiff_t s = 1;
     for (int a = 0; a < Dim; ++a) {
@@ -87,6 +88,41 @@ template <int Dim>
 inline double sample_linear(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
   return interpolate(LinearStencil<Dim>(f, x, inv_h), f);
 }
+
+// sample_linear along a row of positions that differ only in their first coordinate (the
+// samples of one grid row): the lattice coordinates of the other axes are computed once per
+// row instead of once per sample. The stencil, and so every bit of the result, is the one
+// sample_linear builds.
+template <int Dim>
+class RowLinearSampler {
+ public:
+  RowLinearSampler() = default;
+  RowLinearSampler(const Field<Dim>& f, const RVec<Dim>& x_row, double inv_h) : f_(&f) {
+    RVec<Dim> x = x_row;
+    x[0] = 0.0;
+    proto_ = LinearStencil<Dim>(f, x, inv_h);
+    int b0;
+    double t0;
+    lattice_coordinate(f, x, inv_h, 0, b0, t0);
+    proto_.base -= b0;  // the other axes' part of the base index
+  }
+  // The value at (x0, x_row[1], …).
+  double at(double x0, double inv_h) const {
+    LinearStencil<Dim> st = proto_;
+    const int n = f_->size[0];
+    const double s0 = x0 * inv_h - f_->offset[0];
+    const double top = static_cast<double>(n - 1);
+    const double s = s0 > 0 ? (s0 < top ? s0 : top) : 0.0;  // as lattice_coordinate
+    const int b = std::min(static_cast<int>(s), std::max(n - 2, 0));
+    st.base += b;
+    st.t[0] = s - b;
+    return interpolate(st, *f_);
+  }
+
+ private:
+  const Field<Dim>* f_ = nullptr;
+  LinearStencil<Dim> proto_;
+};
 
 // 1D monotone cubic Hermite on q1..q4 at fraction t between q2 and q3. The tangents
 // (q3-q1)/2 and (q4-q2)/2 are clamped to the sign of Δq = q3-q2 (zero when Δq = 0), as the
