@@ -50,18 +50,25 @@ const Scene& scene(int which, Accel accel = Accel::Auto) {
 }
 const char* kSceneNames[] = {"ray_cast_cornel", "path_tracing_cornel", "whitted_cornell", "sphere100k"};
 
+// Closest hits of the res × res camera rays (pixel corners); returns the number of hits.
+std::int64_t trace_camera_rays(const Scene& s, int res) {
+  const Camera cam(s.camera);
+  std::int64_t hits = 0;
+  for (int y = 0; y < res; ++y)
+    for (int x = 0; x < res; ++x) {
+      SurfaceHit h;
+      hits += s.intersect(cam.shoot(double(x) / res, double(y) / res), 1e-3, kInfinity, h);
+    }
+  return hits;
+}
+
 // Primary rays: closest hit of every camera ray of a 500×500 image, one thread.
 void BM_PrimaryRays(benchmark::State& st) {
   const Scene& s = scene(int(st.range(0)), Accel(st.range(1)));
-  const Camera cam(s.camera);
   std::int64_t rays = 0, hits = 0;
   for (auto _ : st) {
-    for (int y = 0; y < 500; ++y)
-      for (int x = 0; x < 500; ++x) {
-        SurfaceHit h;
-        hits += s.intersect(cam.shoot(x / 500.0, y / 500.0), 1e-3, kInfinity, h);
-        ++rays;
-      }
+    hits += trace_camera_rays(s, 500);
+    rays += 500 * 500;
   }
   benchmark::DoNotOptimize(hits);
   st.counters["rays"] = benchmark::Counter(250000);
@@ -149,15 +156,10 @@ void BM_AccelCrossover(benchmark::State& st) {
   s.camera.position = {0, 0, -4};
   s.camera.look_at = {0, 0, 0};
   s.prepare(Accel(st.range(1)));
-  const Camera cam(s.camera);
   std::int64_t rays = 0, hits = 0;
   for (auto _ : st) {
-    for (int y = 0; y < 250; ++y)
-      for (int x = 0; x < 250; ++x) {
-        SurfaceHit h;
-        hits += s.intersect(cam.shoot(x / 250.0, y / 250.0), 1e-3, kInfinity, h);
-        ++rays;
-      }
+    hits += trace_camera_rays(s, 250);
+    rays += 250 * 250;
   }
   benchmark::DoNotOptimize(hits);
   st.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);

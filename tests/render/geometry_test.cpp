@@ -3,6 +3,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <functional>
 
 #include "core/rng.h"
 #include "render/geometry/bvh.h"
@@ -56,6 +57,33 @@ TEST(Parallelogram, InsideOutsideBothSides) {
 
 Vec3 rnd(Rng& r, double a, double b) { return {r.uniform(a, b), r.uniform(a, b), r.uniform(a, b)}; }
 
+// Casts `rays` random rays (origins in [−box, box]³) at a scene with the linear loop and at
+// the same scene with the BVH, and checks that they agree: hit or miss, t bit for bit (the
+// same primitive functions), normal, material, and occlusion over a random distance.
+// `on_hit` sees each hit for checks of the caller's own. Returns the number of hits.
+int compare_with_brute_force(const Scene& brute, const Scene& fast, Rng& rng, double box,
+                             const std::function<void(const SurfaceHit&)>& on_hit = {}, int rays = 20000) {
+  EXPECT_FALSE(brute.uses_bvh());
+  EXPECT_TRUE(fast.uses_bvh());
+  int hits = 0;
+  for (int i = 0; i < rays; ++i) {
+    const Ray r{rnd(rng, -box, box), normalize(rnd(rng, -1, 1))};
+    SurfaceHit a, b;
+    const bool ha = brute.intersect(r, 1e-9, kInfinity, a), hb = fast.intersect(r, 1e-9, kInfinity, b);
+    const double t_max = rng.uniform(0.0, 8.0);
+    const bool oa = brute.occluded(r, 1e-9, t_max), ob = fast.occluded(r, 1e-9, t_max);
+    if (ha != hb || oa != ob || (ha && (a.t != b.t || !(a.n == b.n) || a.material != b.material))) {
+      ADD_FAILURE() << "ray " << i << ": hit " << ha << "/" << hb << ", t " << a.t << "/" << b.t << ", material "
+                    << a.material << "/" << b.material << ", occluded " << oa << "/" << ob;
+      return hits;
+    }
+    if (!ha) continue;
+    ++hits;
+    if (on_hit) on_hit(a);
+  }
+  return hits;
+}
+
 TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
   Rng rng(5);
   Scene brute, fast;
@@ -78,22 +106,7 @@ TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
   }
   brute.prepare(Accel::None);
   fast.prepare(Accel::Bvh);
-  ASSERT_FALSE(brute.uses_bvh());
-  ASSERT_TRUE(fast.uses_bvh());
-  int hits = 0;
-  for (int i = 0; i < 20000; ++i) {
-    const Ray r{rnd(rng, -12, 12), normalize(rnd(rng, -1, 1))};
-    SurfaceHit a, b;
-    const bool ha = brute.intersect(r, 1e-9, kInfinity, a), hb = fast.intersect(r, 1e-9, kInfinity, b);
-    ASSERT_EQ(ha, hb) << i;
-    if (ha) {
-      ++hits;
-      ASSERT_EQ(a.t, b.t) << i;  // the same primitive functions give the same bits
-    }
-    const double tmax = rng.uniform(0.0, 8.0);
-    ASSERT_EQ(brute.occluded(r, 1e-9, tmax), fast.occluded(r, 1e-9, tmax)) << i;
-  }
-  EXPECT_GT(hits, 5000);
+  EXPECT_GT(compare_with_brute_force(brute, fast, rng, 12), 5000);
 }
 
 // The two-lane test returns what the scalar test returns, bit for bit, hit or miss: random
@@ -151,20 +164,7 @@ TEST(Bvh, MeshHitsEqualBruteForce) {
   }
   brute.prepare(Accel::None);
   fast.prepare(Accel::Bvh);
-  int hits = 0;
-  for (int i = 0; i < 20000; ++i) {
-    const Ray r{rnd(rng, -6, 6), normalize(rnd(rng, -1, 1))};
-    SurfaceHit a, b;
-    const bool ha = brute.intersect(r, 1e-9, kInfinity, a), hb = fast.intersect(r, 1e-9, kInfinity, b);
-    ASSERT_EQ(ha, hb) << i;
-    const double tmax = rng.uniform(0.0, 8.0);
-    ASSERT_EQ(brute.occluded(r, 1e-9, tmax), fast.occluded(r, 1e-9, tmax)) << i;
-    if (!ha) continue;
-    ++hits;
-    ASSERT_EQ(a.t, b.t) << i;
-    ASSERT_EQ(a.n, b.n) << i;
-  }
-  EXPECT_GT(hits, 5000);
+  EXPECT_GT(compare_with_brute_force(brute, fast, rng, 6), 5000);
 }
 
 // Coincident primitives (the same triangle twice, with different materials) hit at exactly
@@ -189,18 +189,9 @@ TEST(Bvh, TiesGoToThePrimitiveFirstInTheScene) {
   }
   brute.prepare(Accel::None);
   fast.prepare(Accel::Bvh);
-  int hits = 0;
-  for (int i = 0; i < 20000; ++i) {
-    const Ray r{rnd(rng, -7, 7), normalize(rnd(rng, -1, 1))};
-    SurfaceHit a, b;
-    const bool ha = brute.intersect(r, 1e-9, kInfinity, a), hb = fast.intersect(r, 1e-9, kInfinity, b);
-    ASSERT_EQ(ha, hb) << i;
-    if (!ha) continue;
-    ++hits;
-    ASSERT_EQ(a.t, b.t) << i;
-    ASSERT_LT(a.material, 400) << i;  // the first copy
-    ASSERT_EQ(a.material, b.material) << i;
-  }
+  const int hits = compare_with_brute_force(brute, fast, rng, 7, [](const SurfaceHit& h) {
+    ASSERT_LT(h.material, 400);  // the first copy
+  });
   EXPECT_GT(hits, 2000);
 }
 
