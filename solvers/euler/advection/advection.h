@@ -137,7 +137,8 @@ template <int Dim>
 void advect(const MacGrid<Dim>& vel, const Field<Dim>& src, Field<Dim>& dst, double dt, const AdvectionParams& p,
             Interpolation interp, int own_axis = -1) {
   const SampleBox<Dim> box = SampleBox<Dim>::all(src);
-  dst = src;
+  // Every sample of dst is written below: only its shape has to match.
+  if (!(dst.size == src.size) || !(dst.offset == src.offset) || dst.data.size() != src.data.size()) dst = src;
   advect_semi_lagrangian(vel, src, dst, dt, p.backtrace, interp, box, own_axis);
   if (p.scheme == AdvectionScheme::SemiLagrangian) return;
   // Error estimate: advect forward, then back (reverse time); φ − φ̃ is twice the error.
