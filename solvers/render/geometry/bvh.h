@@ -5,7 +5,7 @@
 // cost ratio 1 (pbrt's). Nodes are stored depth-first: an interior node's first child
 // follows it, the second child is at `offset`. The BVH holds only indices into the caller's
 // primitives, so the same tree serves spheres, triangles and parallelograms mixed. Rays do
-// not traverse this tree: it is collapsed into the four-wide WideBvh (wide_bvh.h).
+// not traverse this tree: it is collapsed into the wide WideBvh (wide_bvh.h, 8 or 4 children).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -42,7 +42,7 @@ struct BvhNode {
 };
 
 struct BvhBuildParams {
-  int max_leaf = 2;  // measured fastest for the four-wide traversal (sphere100k: 4 → 2 is −10 % time)
+  int max_leaf = 2;  // measured fastest for the wide traversal (sphere100k, 4-wide: 4 → 2 is −10 % time; with paired triangle tests, 4 is still 2–4 % slower)
   int bins = 16;
   double traversal_cost = 1.0;  // SAH cost of a traversal step, in primitive intersections
 };
