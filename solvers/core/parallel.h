@@ -27,8 +27,17 @@ class ThreadScope {
 
 inline int max_threads() { return omp_get_max_threads(); }
 
+// With one thread the loops below run without opening an OpenMP region: a region costs
+// about 1.2 µs even with one thread (libgomp, development machine), and a 100² smoke step
+// opens about 170 of them. The results are the same either way.
+inline bool single_threaded() { return omp_get_max_threads() == 1; }
+
 template <class F>
 void parallel_for(std::ptrdiff_t n, F&& f) {
+  if (single_threaded()) {
+    for (std::ptrdiff_t i = 0; i < n; ++i) f(i);
+    return;
+  }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) f(i);
 }
@@ -37,6 +46,10 @@ void parallel_for(std::ptrdiff_t n, F&& f) {
 // as f(i) depends only on i.
 template <class F>
 void parallel_for_dynamic(std::ptrdiff_t n, F&& f) {
+  if (single_threaded()) {
+    for (std::ptrdiff_t i = 0; i < n; ++i) f(i);
+    return;
+  }
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::ptrdiff_t i = 0; i < n; ++i) f(i);
 }
@@ -47,15 +60,20 @@ inline constexpr std::ptrdiff_t kReductionBlock = 4096;
 template <class T, class F>
 T deterministic_sum(std::ptrdiff_t n, F&& f, T zero = T{}) {
   const std::ptrdiff_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
-  std::vector<T> partial(static_cast<std::size_t>(blocks), zero);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+  auto block_sum = [&](std::ptrdiff_t b) {
     T s = zero;
     const std::ptrdiff_t end = (b + 1) * kReductionBlock < n ? (b + 1) * kReductionBlock : n;
     for (std::ptrdiff_t i = b * kReductionBlock; i < end; ++i) s += f(i);
-    partial[static_cast<std::size_t>(b)] = s;
-  }
+    return s;
+  };
   T total = zero;
+  if (single_threaded()) {  // the same blocks, added in the same order
+    for (std::ptrdiff_t b = 0; b < blocks; ++b) total += block_sum(b);
+    return total;
+  }
+  std::vector<T> partial(static_cast<std::size_t>(blocks), zero);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) partial[static_cast<std::size_t>(b)] = block_sum(b);
   for (const T& s : partial) total += s;
   return total;
 }
@@ -64,6 +82,13 @@ T deterministic_sum(std::ptrdiff_t n, F&& f, T zero = T{}) {
 template <class T, class F>
 T parallel_max(std::ptrdiff_t n, F&& f, T lowest) {
   T m = lowest;
+  if (single_threaded()) {
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      const T v = f(i);
+      if (v > m) m = v;
+    }
+    return m;
+  }
 #pragma omp parallel for schedule(static) reduction(max : m)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const T v = f(i);
