@@ -100,6 +100,15 @@ class Context:
         size = size or (4.8 * ncols, 3.6 * nrows)
         return plt.subplots(nrows, ncols, figsize=size)
 
+    @staticmethod
+    def time_axes(axes, legend: bool = False) -> None:
+        """The common finish of plots over simulated time: x label, light grid, optional legend."""
+        for ax in axes:
+            ax.set_xlabel("t (s)")
+            ax.grid(alpha=0.3)
+            if legend:
+                ax.legend(fontsize=8)
+
     def _next(self, ext: str) -> Path:
         self._count += 1
         return self.out_dir / "figures" / f"{self.name}_{self._count}.{ext}"
@@ -138,15 +147,28 @@ def shipped_specs(experiments: Path) -> list[Path]:
 
 
 def complete_cases(results: Path, name: str) -> list[Case]:
-    cases = []
+    """The complete cases of an experiment, one per case label: a run store keeps the results
+    of older solver versions (their case ids differ), and a figure must not mix them with the
+    current ones, so each label keeps its newest solver version, then its latest run."""
+    newest: dict[str, Case] = {}
     exp_dir = results / name
     if not exp_dir.is_dir():
-        return cases
+        return []
+    superseded = 0
     for d in sorted(exp_dir.iterdir()):
         if d.name.startswith(".") or not (d / "DONE").exists():
             continue
-        cases.append(Case(d))
-    return cases
+        case = Case(d)
+        key = (case.manifest.get("solver_version", 0), case.manifest.get("started_utc", ""))
+        old = newest.get(case.label)
+        if old is not None:
+            superseded += 1
+            if (old.manifest.get("solver_version", 0), old.manifest.get("started_utc", "")) >= key:
+                continue
+        newest[case.label] = case
+    if superseded:
+        print(f"report: {name}: {superseded} superseded case(s) of older solver versions or runs left out", file=sys.stderr)
+    return list(newest.values())
 
 
 def load_module(path: Path):

@@ -20,9 +20,7 @@ def build(ctx):
     axes[2].plot(e.t, e.max_height, label="highest particle above floor")
     axes[2].plot(e.t, e.min_pair, label="min pair distance / spacing")
     axes[2].legend(fontsize=8)
-    for ax in axes:
-        ax.set_xlabel("t (s)")
-        ax.grid(alpha=0.3)
+    ctx.time_axes(axes)
     ctx.figure(fig, "Kinetic energy, density error and geometry of the block over time.")
     m = case.metrics
     ctx.table(pd.DataFrame([{k: m[k] for k in ["particles", "ke_max", "energy_gain", "ke_final", "density_max", "density_error_final",

@@ -21,10 +21,7 @@ def build(ctx):
     axes[0].set_ylabel("kinetic energy (J per m)")
     axes[1].set_ylabel("mean |ρ/ρ0 − 1|")
     axes[2].set_ylabel("min pair distance / spacing")
-    for ax in axes:
-        ax.set_xlabel("t (s)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+    ctx.time_axes(axes, legend=True)
     ctx.figure(fig, "Kinetic energy, density error and the smallest pair distance over time for the two gradients.")
     n = len(ctx.cases[0].params.get("frames", []))
     fig, axes = ctx.new_figure(ncols=n, nrows=len(ctx.cases), size=(2.6 * n, 2.6 * len(ctx.cases)))

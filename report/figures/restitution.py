@@ -17,8 +17,5 @@ def build(ctx):
         axes[1].plot(e.t, e.max_height, label=lab)
     axes[0].set_ylabel("kinetic energy (J per m)")
     axes[1].set_ylabel("highest particle above floor (m)")
-    for ax in axes:
-        ax.set_xlabel("t (s)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+    ctx.time_axes(axes, legend=True)
     ctx.figure(fig, "Kinetic energy (log scale) and splash height over time for the two restitutions.")

@@ -25,9 +25,7 @@ def build(ctx):
     axes[1].plot(e.t, e.density_max, label="max ρ/ρ0")
     axes[1].plot(e.t, 1 + e.density_error, label="1 + mean |ρ/ρ0 − 1|")
     axes[1].legend(fontsize=8)
-    for ax in axes:
-        ax.set_xlabel("t (s)")
-        ax.grid(alpha=0.3)
+    ctx.time_axes(axes)
     ctx.figure(fig, "Kinetic energy and density over time.")
     m = case.metrics
     ctx.table(pd.DataFrame([{k: m[k] for k in ["particles", "ke_max", "energy_gain", "ke_final", "density_max", "splash_height",

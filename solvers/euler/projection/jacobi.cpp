@@ -16,11 +16,7 @@ class DampedJacobi final : public PoissonSolver<Dim> {
                      const PoissonMonitor& monitor) override {
     PoissonStats s;
     const double nb = norm2(b);
-    if (nb == 0) {
-      std::fill(x.begin(), x.end(), 0.0);
-      s.converged = true;
-      return s;
-    }
+    if (solved_zero_rhs(nb, x, s)) return s;
     std::vector<double> r = A.vector();
     for (int k = 0;; ++k) {
       A.residual(b, x, r);

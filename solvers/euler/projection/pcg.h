@@ -20,11 +20,7 @@ PoissonStats pcg(const PoissonLevel<Dim>& A, const std::vector<double>& b, std::
                  int max_it, PcgWork& w, Precondition&& precondition, const PoissonMonitor& monitor) {
   PoissonStats s;
   const double nb = norm2(b);
-  if (nb == 0) {
-    std::fill(x.begin(), x.end(), 0.0);
-    s.converged = true;
-    return s;
-  }
+  if (solved_zero_rhs(nb, x, s)) return s;
   for (auto* v : {&w.r, &w.z, &w.d, &w.q})
     if (v->size() != static_cast<std::size_t>(A.size)) v->assign(static_cast<std::size_t>(A.size), 0.0);
   A.residual(b, x, w.r);

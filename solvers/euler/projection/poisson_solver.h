@@ -24,6 +24,7 @@
 // Every solver reports the iterations it did and the final relative residual ‖b − Ap‖/‖b‖,
 // recomputed from p at the end (never a recurrence estimate).
 #pragma once
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -77,6 +78,15 @@ double relative_residual(const PoissonLevel<Dim>& A, const std::vector<double>& 
   A.residual(b, x, r);
   const double nb = norm2(b);
   return nb > 0 ? norm2(r) / nb : norm2(r);
+}
+
+// A zero right-hand side has the solution x = 0 (and ‖r‖/‖b‖ is undefined): the iterative
+// solvers answer it without iterating. Returns true when `norm_b` is 0 and it did.
+inline bool solved_zero_rhs(double norm_b, std::vector<double>& x, PoissonStats& s) {
+  if (norm_b != 0) return false;
+  std::fill(x.begin(), x.end(), 0.0);
+  s.converged = true;
+  return true;
 }
 
 }  // namespace lumiflow::euler

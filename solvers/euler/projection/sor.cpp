@@ -27,11 +27,7 @@ class RedBlackSor final : public PoissonSolver<Dim> {
     if (omega_ == 0) setup(A);
     PoissonStats s;
     const double nb = norm2(b);
-    if (nb == 0) {
-      std::fill(x.begin(), x.end(), 0.0);
-      s.converged = true;
-      return s;
-    }
+    if (solved_zero_rhs(nb, x, s)) return s;
     const int check = monitor ? 1 : 10;
     if (relative_residual(A, b, x) <= tol_) { s.converged = true; }
     while (!s.converged && s.iterations < max_it_) {
