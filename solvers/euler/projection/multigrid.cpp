@@ -94,7 +94,6 @@ template <int Dim>
 struct CellWeights {
   std::ptrdiff_t off[Dim][2];
   double w[Dim][2];
-  bool full = false;  // every ¼ neighbour used (an interior cell)
 };
 
 
@@ -146,17 +145,25 @@ struct RowContext {
 };
 
 // Visits every fine cell of one fine row with its weights: f(fine padded index, weights).
-template <int Dim, class Fn>
+// On a separable row, a cell whose ¼ neighbours are all linked (the interior) goes to
+// interior(fine padded index, own x offset, other x offset) instead, without the weights
+// being filled: the callers' separable paths need only the x offsets there.
+template <int Dim, class Interior, class Fn>
 static inline void for_row_weights(const PoissonLevel<Dim>& F, const typename Multigrid<Dim>::Transfer& t,
-                                   const RowContext<Dim>& row, Fn&& f) {
+                                   const RowContext<Dim>& row, Interior&& interior, Fn&& f) {
   CellWeights<Dim> cw;
+  constexpr unsigned kAll = (1u << Dim) - 1u;
   for (int i = 0; i < F.n[0]; ++i) {
     const std::ptrdiff_t fid = row.base + i;
     if (!F.active[static_cast<std::size_t>(fid)]) continue;
     const unsigned m = t.allowed[static_cast<std::size_t>(fid)];
-    cw.full = m == (1u << Dim) - 1u;
-    cw.off[0][0] = t.own[0][static_cast<std::size_t>(i)] + 1;
-    cw.off[0][1] = t.other[0][static_cast<std::size_t>(i)] + 1;
+    const std::ptrdiff_t own0 = t.own[0][static_cast<std::size_t>(i)] + 1, other0 = t.other[0][static_cast<std::size_t>(i)] + 1;
+    if (m == kAll && row.separable) {
+      interior(fid, own0, other0);
+      continue;
+    }
+    cw.off[0][0] = own0;
+    cw.off[0][1] = other0;
     for (int a = 0; a < Dim; ++a) {
       if (a > 0) {
         cw.off[a][0] = row.row_off[a - 1][0];
@@ -205,13 +212,13 @@ void Multigrid<Dim>::restrict_with(int l, const Stencil& st, const std::vector<d
           // 2^Dim weighted values directly.
           double T[RowContext<Dim>::kMaxCoarseRow];
           if (row.separable) std::fill(T, T + C.np[0], 0.0);
-          for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
-            const double v = fb[fid] - (st.diag(fid) * xp[fid] - st.sum(xp, fid));
-            if (cw.full && row.separable) {
-              T[cw.off[0][0]] += 0.75 * v;
-              T[cw.off[0][1]] += 0.25 * v;
-              return;
-            }
+          auto residual_at = [&](std::ptrdiff_t fid) { return fb[fid] - (st.diag(fid) * xp[fid] - st.sum(xp, fid)); };
+          for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, std::ptrdiff_t own, std::ptrdiff_t other) {
+            const double v = residual_at(fid);
+            T[own] += 0.75 * v;
+            T[other] += 0.25 * v;
+          }, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
+            const double v = residual_at(fid);
             if constexpr (Dim == 2) {
               for (int b = 0; b < 2; ++b)
                 for (int a = 0; a < 2; ++a) out[cw.off[1][b] + cw.off[0][a]] += cw.w[1][b] * cw.w[0][a] * v;
@@ -258,11 +265,9 @@ void Multigrid<Dim>::prolong_add(int l, const std::vector<double>& cx, std::vect
         for (std::ptrdiff_t I = 0; I < C.np[0]; ++I) R[I] += w * o[I];
       }
     }
-    for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
-      if (cw.full && row.separable) {
-        fx[fid] += 0.75 * R[cw.off[0][0]] + 0.25 * R[cw.off[0][1]];
-        return;
-      }
+    for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, std::ptrdiff_t own, std::ptrdiff_t other) {
+      fx[fid] += 0.75 * R[own] + 0.25 * R[other];
+    }, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
       double s = 0.0;
       if constexpr (Dim == 2) {
         for (int b = 0; b < 2; ++b)
