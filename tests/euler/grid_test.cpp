@@ -102,16 +102,20 @@ TEST(Interpolation, BranchFreeCubicEqualsTheBranchyClamp) {
   EXPECT_EQ(checked, 7 * 7 * 7 * 7 * 4);
 }
 
-// The row sampler of the Euler back-trace builds sample_linear's stencil: the same bits, on
-// staggered layouts, at positions inside, on and beyond the lattice, including NaN.
+// The row sampler of the Euler back-trace gives sample_linear's bits, on staggered layouts,
+// at positions inside, on and beyond the lattice, including NaN, and on rows that lie on the
+// lattice along y, z or both (where it leaves those axes out; the data has no zeros, so no
+// sign of zero can differ).
 TEST(Interpolation, RowSamplerEqualsSampleLinear) {
-  const double h = 0.37, inv_h = 1.0 / h;
-  int checked = 0;
+  const double h = 0.5, inv_h = 1.0 / h;
+  int checked = 0, on_lattice = 0;
   for (const RVec<3>& off : {RVec<3>{0.0, 0.5, 0.5}, RVec<3>{0.5, 0.0, 0.5}, RVec<3>{0.5, 0.5, 0.5}}) {
     Field<3> f({7, 5, 6}, off);
-    for (std::size_t i = 0; i < f.data.size(); ++i) f.data[i] = std::sin(1.7 * double(i)) + 0.01 * double(i);
-    for (double y : {-0.3, 0.0, 0.41, 1.0, 1.9, 2.5}) {
-      for (double z : {-1.0, 0.2, 1.11, 2.3, 9.0}) {
+    for (std::size_t i = 0; i < f.data.size(); ++i) f.data[i] = std::sin(1.7 * double(i)) + 0.01 * double(i) + 3.0;
+    for (double y : {-0.3, 0.0, 0.41, 1.0, 1.25, 1.9, 2.5}) {
+      for (double z : {-1.0, 0.2, 0.75, 1.11, 1.5, 2.3, 9.0}) {
+        on_lattice += (y * inv_h - off[1]) == std::floor(y * inv_h - off[1]) ||
+                      (z * inv_h - off[2]) == std::floor(z * inv_h - off[2]);
         const RowLinearSampler<3> row(f, RVec<3>{123.0, y, z}, inv_h);
         for (double x : {-0.5, 0.0, 0.185, 0.37, 1.0, 2.22, 2.59, 7.0, std::nan("")}) {
           const double a = row.at(x, inv_h), b = sample_linear(f, RVec<3>{x, y, z}, inv_h);
@@ -121,7 +125,8 @@ TEST(Interpolation, RowSamplerEqualsSampleLinear) {
       }
     }
   }
-  EXPECT_EQ(checked, 3 * 6 * 5 * 9);
+  EXPECT_EQ(checked, 3 * 7 * 7 * 9);
+  EXPECT_GT(on_lattice, 20);
 }
 
 TEST(MacGrid, BoundaryFacesAndWalls) {

@@ -91,8 +91,11 @@ inline double sample_linear(const Field<Dim>& f, const RVec<Dim>& x, double inv_
 
 // sample_linear along a row of positions that differ only in their first coordinate (the
 // samples of one grid row): the lattice coordinates of the other axes are computed once per
-// row instead of once per sample. The stencil, and so every bit of the result, is the one
-// sample_linear builds.
+// row instead of once per sample, from sample_linear's stencil. An axis whose fraction is
+// exactly 0 on this row (a staggered component sampled at another component's faces or at
+// cell centres lies on its lattice along one or two axes) is left out of the interpolation:
+// its lerp a + 0·(b − a) returns a, so the value is sample_linear's; only a zero result may
+// differ in its sign (±0), which no caller can tell apart (x − Δt·(±0) = x).
 template <int Dim>
 class RowLinearSampler {
  public:
@@ -105,23 +108,47 @@ class RowLinearSampler {
     double t0;
     lattice_coordinate(f, x, inv_h, 0, b0, t0);
     proto_.base -= b0;  // the other axes' part of the base index
+    for (int a = 1; a < Dim; ++a)
+      if (proto_.t[a] == 0.0) on_lattice_ |= 1u << a;
   }
   // The value at (x0, x_row[1], …).
   double at(double x0, double inv_h) const {
-    LinearStencil<Dim> st = proto_;
     const int n = f_->size[0];
     const double s0 = x0 * inv_h - f_->offset[0];
     const double top = static_cast<double>(n - 1);
     const double s = s0 > 0 ? (s0 < top ? s0 : top) : 0.0;  // as lattice_coordinate
     const int b = std::min(static_cast<int>(s), std::max(n - 2, 0));
+    const double t0 = s - b;
+    const double* d = f_->data.data() + proto_.base + b;
+    const std::ptrdiff_t sx = proto_.step[0];
+    auto lx = [&](const double* p) { return p[0] + t0 * (p[sx] - p[0]); };  // as interpolate()
+    if constexpr (Dim == 2) {
+      if (on_lattice_ == 2u) return lx(d);
+    } else {
+      const std::ptrdiff_t sy = proto_.step[1], sz = proto_.step[2];
+      switch (on_lattice_) {
+        case 6u: return lx(d);
+        case 4u: {  // z on the lattice
+          const double a00 = lx(d), a10 = lx(d + sy);
+          return a00 + proto_.t[1] * (a10 - a00);
+        }
+        case 2u: {  // y on the lattice
+          const double a00 = lx(d), a01 = lx(d + sz);
+          return a00 + proto_.t[2] * (a01 - a00);
+        }
+        default: break;
+      }
+    }
+    LinearStencil<Dim> st = proto_;
     st.base += b;
-    st.t[0] = s - b;
+    st.t[0] = t0;
     return interpolate(st, *f_);
   }
 
  private:
   const Field<Dim>* f_ = nullptr;
   LinearStencil<Dim> proto_;
+  unsigned on_lattice_ = 0;  // bit a: the row's fraction on axis a is 0
 };
 
 // 1D monotone cubic Hermite on q1..q4 at fraction t between q2 and q3. The tangents
