@@ -86,24 +86,15 @@ int compare_with_brute_force(const Scene& brute, const Scene& fast, Rng& rng, do
 
 TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
   Rng rng(5);
-  Scene brute, fast;
-  for (Scene* s : {&brute, &fast}) s->add_material(Material{});
+  Scene brute;
+  brute.add_material(Material{});
   for (int i = 0; i < 3000; ++i) {
     const Vec3 c = rnd(rng, -10, 10);
-    if (i % 10 == 0) {
-      const Sphere sp{c, rng.uniform(0.05, 0.5)};
-      brute.add_sphere(sp, 0);
-      fast.add_sphere(sp, 0);
-    } else if (i % 10 == 1) {
-      const auto pg = Parallelogram::make(c, rnd(rng, -1, 1), rnd(rng, -1, 1), {0, 0, 1});
-      brute.add_parallelogram(pg, 0);
-      fast.add_parallelogram(pg, 0);
-    } else {
-      const auto t = Triangle::from_vertices(c, c + rnd(rng, -0.7, 0.7), c + rnd(rng, -0.7, 0.7));
-      brute.add_triangle(t, 0);
-      fast.add_triangle(t, 0);
-    }
+    if (i % 10 == 0) brute.add_sphere({c, rng.uniform(0.05, 0.5)}, 0);
+    else if (i % 10 == 1) brute.add_parallelogram(Parallelogram::make(c, rnd(rng, -1, 1), rnd(rng, -1, 1), {0, 0, 1}), 0);
+    else brute.add_triangle(Triangle::from_vertices(c, c + rnd(rng, -0.7, 0.7), c + rnd(rng, -0.7, 0.7)), 0);
   }
+  Scene fast = brute;
   brute.prepare(Accel::None);
   fast.prepare(Accel::Bvh);
   EXPECT_GT(compare_with_brute_force(brute, fast, rng, 12), 5000);
@@ -154,14 +145,13 @@ TEST(TrianglePair, EqualsTheScalarTestBitForBit) {
 // and occlusions.
 TEST(Bvh, MeshHitsEqualBruteForce) {
   Rng rng(17);
-  Scene brute, fast;
-  for (Scene* s : {&brute, &fast}) s->add_material(Material{});
+  Scene brute;
+  brute.add_material(Material{});
   for (int i = 0; i < 5000; ++i) {
     const Vec3 c = rnd(rng, -4, 4);
-    const auto t = Triangle::from_vertices(c, c + rnd(rng, -0.5, 0.5), c + rnd(rng, -0.5, 0.5));
-    brute.add_triangle(t, 0);
-    fast.add_triangle(t, 0);
+    brute.add_triangle(Triangle::from_vertices(c, c + rnd(rng, -0.5, 0.5), c + rnd(rng, -0.5, 0.5)), 0);
   }
+  Scene fast = brute;
   brute.prepare(Accel::None);
   fast.prepare(Accel::Bvh);
   EXPECT_GT(compare_with_brute_force(brute, fast, rng, 6), 5000);
@@ -172,21 +162,19 @@ TEST(Bvh, MeshHitsEqualBruteForce) {
 // whatever order its traversal meets them in.
 TEST(Bvh, TiesGoToThePrimitiveFirstInTheScene) {
   Rng rng(11);
-  Scene brute, fast;
   std::vector<Triangle> tris;
   for (int i = 0; i < 400; ++i) {
     const Vec3 c = rnd(rng, -5, 5);
     tris.push_back(Triangle::from_vertices(c, c + rnd(rng, -1, 1), c + rnd(rng, -1, 1)));
   }
+  Scene brute;
   int material = 0;
-  for (Scene* s : {&brute, &fast}) {
-    material = 0;
-    for (int copy = 0; copy < 2; ++copy)
-      for (const Triangle& t : tris) {
-        s->add_material(Material{});
-        s->add_triangle(t, material++);
-      }
-  }
+  for (int copy = 0; copy < 2; ++copy)
+    for (const Triangle& t : tris) {
+      brute.add_material(Material{});
+      brute.add_triangle(t, material++);
+    }
+  Scene fast = brute;
   brute.prepare(Accel::None);
   fast.prepare(Accel::Bvh);
   const int hits = compare_with_brute_force(brute, fast, rng, 7, [](const SurfaceHit& h) {
