@@ -31,7 +31,8 @@ add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
 # Vector width: the build machine's own instruction set (AVX2/AVX-512 where it has them), as
 # every build here runs where it was built. Results are the same bits either way: with no
 # contraction and no fast-math each lane does the IEEE operations the scalar code does, and
-# the goldens are checked on both. The wide BVH is 8-wide with AVX, 4-wide without.
+# the goldens pass on both (checked when this option came in: every output file of the shipped
+# experiments was identical). The wide BVH is 8-wide with AVX, 4-wide without.
 option(LUMIFLOW_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 if(LUMIFLOW_NATIVE)
   include(CheckCXXCompilerFlag)
