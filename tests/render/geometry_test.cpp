@@ -57,12 +57,21 @@ TEST(Parallelogram, InsideOutsideBothSides) {
 
 Vec3 rnd(Rng& r, double a, double b) { return {r.uniform(a, b), r.uniform(a, b), r.uniform(a, b)}; }
 
-// Casts `rays` random rays (origins in [−box, box]³) at a scene with the linear loop and at
-// the same scene with the BVH, and checks that they agree: hit or miss, t bit for bit (the
-// same primitive functions), normal, material, and occlusion over a random distance.
+// A triangle with its first vertex in [−box, box]³ and the other two within ±edge of it.
+Triangle random_triangle(Rng& rng, double box, double edge) {
+  const Vec3 c = rnd(rng, -box, box);
+  return Triangle::from_vertices(c, c + rnd(rng, -edge, edge), c + rnd(rng, -edge, edge));
+}
+
+// Prepares `scene` twice, with the linear loop and with the BVH, casts `rays` random rays
+// (origins in [−box, box]³) at both and checks that they agree: hit or miss, t bit for bit
+// (the same primitive functions), normal, material, and occlusion over a random distance.
 // `on_hit` sees each hit for checks of the caller's own. Returns the number of hits.
-int compare_with_brute_force(const Scene& brute, const Scene& fast, Rng& rng, double box,
+int compare_with_brute_force(const Scene& scene, Rng& rng, double box,
                              const std::function<void(const SurfaceHit&)>& on_hit = {}, int rays = 20000) {
+  Scene brute = scene, fast = scene;
+  brute.prepare(Accel::None);
+  fast.prepare(Accel::Bvh);
   EXPECT_FALSE(brute.uses_bvh());
   EXPECT_TRUE(fast.uses_bvh());
   int hits = 0;
@@ -86,18 +95,15 @@ int compare_with_brute_force(const Scene& brute, const Scene& fast, Rng& rng, do
 
 TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
   Rng rng(5);
-  Scene brute;
-  brute.add_material(Material{});
+  Scene scene;
+  scene.add_material(Material{});
   for (int i = 0; i < 3000; ++i) {
     const Vec3 c = rnd(rng, -10, 10);
-    if (i % 10 == 0) brute.add_sphere({c, rng.uniform(0.05, 0.5)}, 0);
-    else if (i % 10 == 1) brute.add_parallelogram(Parallelogram::make(c, rnd(rng, -1, 1), rnd(rng, -1, 1), {0, 0, 1}), 0);
-    else brute.add_triangle(Triangle::from_vertices(c, c + rnd(rng, -0.7, 0.7), c + rnd(rng, -0.7, 0.7)), 0);
+    if (i % 10 == 0) scene.add_sphere({c, rng.uniform(0.05, 0.5)}, 0);
+    else if (i % 10 == 1) scene.add_parallelogram(Parallelogram::make(c, rnd(rng, -1, 1), rnd(rng, -1, 1), {0, 0, 1}), 0);
+    else scene.add_triangle(Triangle::from_vertices(c, c + rnd(rng, -0.7, 0.7), c + rnd(rng, -0.7, 0.7)), 0);
   }
-  Scene fast = brute;
-  brute.prepare(Accel::None);
-  fast.prepare(Accel::Bvh);
-  EXPECT_GT(compare_with_brute_force(brute, fast, rng, 12), 5000);
+  EXPECT_GT(compare_with_brute_force(scene, rng, 12), 5000);
 }
 
 // The two-lane test returns what the scalar test returns, bit for bit, hit or miss: random
@@ -106,10 +112,7 @@ TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
 TEST(TrianglePair, EqualsTheScalarTestBitForBit) {
   Rng rng(21);
   std::vector<Triangle> tris;
-  for (int i = 0; i < 2000; ++i) {
-    const Vec3 c = rnd(rng, -1, 1);
-    tris.push_back(Triangle::from_vertices(c, c + rnd(rng, -1, 1), c + rnd(rng, -1, 1)));
-  }
+  for (int i = 0; i < 2000; ++i) tris.push_back(random_triangle(rng, 1, 1));
   TriangleSoA soa;
   soa.assign(tris);
   int hits = 0, parallel = 0;
@@ -145,16 +148,10 @@ TEST(TrianglePair, EqualsTheScalarTestBitForBit) {
 // and occlusions.
 TEST(Bvh, MeshHitsEqualBruteForce) {
   Rng rng(17);
-  Scene brute;
-  brute.add_material(Material{});
-  for (int i = 0; i < 5000; ++i) {
-    const Vec3 c = rnd(rng, -4, 4);
-    brute.add_triangle(Triangle::from_vertices(c, c + rnd(rng, -0.5, 0.5), c + rnd(rng, -0.5, 0.5)), 0);
-  }
-  Scene fast = brute;
-  brute.prepare(Accel::None);
-  fast.prepare(Accel::Bvh);
-  EXPECT_GT(compare_with_brute_force(brute, fast, rng, 6), 5000);
+  Scene scene;
+  scene.add_material(Material{});
+  for (int i = 0; i < 5000; ++i) scene.add_triangle(random_triangle(rng, 4, 0.5), 0);
+  EXPECT_GT(compare_with_brute_force(scene, rng, 6), 5000);
 }
 
 // Coincident primitives (the same triangle twice, with different materials) hit at exactly
@@ -163,21 +160,15 @@ TEST(Bvh, MeshHitsEqualBruteForce) {
 TEST(Bvh, TiesGoToThePrimitiveFirstInTheScene) {
   Rng rng(11);
   std::vector<Triangle> tris;
-  for (int i = 0; i < 400; ++i) {
-    const Vec3 c = rnd(rng, -5, 5);
-    tris.push_back(Triangle::from_vertices(c, c + rnd(rng, -1, 1), c + rnd(rng, -1, 1)));
-  }
-  Scene brute;
+  for (int i = 0; i < 400; ++i) tris.push_back(random_triangle(rng, 5, 1));
+  Scene scene;
   int material = 0;
   for (int copy = 0; copy < 2; ++copy)
     for (const Triangle& t : tris) {
-      brute.add_material(Material{});
-      brute.add_triangle(t, material++);
+      scene.add_material(Material{});
+      scene.add_triangle(t, material++);
     }
-  Scene fast = brute;
-  brute.prepare(Accel::None);
-  fast.prepare(Accel::Bvh);
-  const int hits = compare_with_brute_force(brute, fast, rng, 7, [](const SurfaceHit& h) {
+  const int hits = compare_with_brute_force(scene, rng, 7, [](const SurfaceHit& h) {
     ASSERT_LT(h.material, 400);  // the first copy
   });
   EXPECT_GT(hits, 2000);
