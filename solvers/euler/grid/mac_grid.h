@@ -99,13 +99,40 @@ class MacGrid {
     return d / h;
   }
   double divergence(std::ptrdiff_t cell) const { return divergence(density.coord(cell)); }
+  // f(i, divergence(c)) for the n[0] cells c = (i, j[, k]) of the row of `row` (row[0] is
+  // ignored): the same terms in the same order, with the face rows read as arrays instead of
+  // indexing each face.
+  template <class F>
+  void for_row_divergence(IVec<Dim> row, F&& f) const {
+    row[0] = 0;
+    const double* lo[Dim];
+    const double* hi[Dim];
+    for (int a = 0; a < Dim; ++a) {
+      lo[a] = vel[a].data.data() + vel[a].index(row);
+      hi[a] = a == 0 ? lo[a] + 1 : vel[a].data.data() + vel[a].index(row + unit<Dim>(a));
+    }
+    for (int i = 0; i < n[0]; ++i) {
+      double d = 0.0;
+      for (int a = 0; a < Dim; ++a) d += hi[a][i] - lo[a][i];
+      f(i, d / h);
+    }
+  }
+  // Cell (0, j[, k]) of row r (rows numbered as the cells, axis 1 fastest).
+  IVec<Dim> row_start(std::ptrdiff_t r) const { return density.coord(r * n[0]); }
+  std::ptrdiff_t row_count() const { return cell_count() / n[0]; }
 
   // max over fluid cells of |∇·u|.
   double max_abs_divergence() const {
-    return blocked_max(cell_count(), [&](std::ptrdiff_t id) {
-      if (solid[static_cast<std::size_t>(id)]) return 0.0;
-      return std::abs(divergence(id));
-    }, 0.0);
+    std::vector<double> row_max(static_cast<std::size_t>(row_count()));
+    maybe_parallel_for(row_count(), cell_count(), [&](std::ptrdiff_t r) {
+      const std::uint8_t* s = solid.data() + r * n[0];
+      double m = 0.0;
+      for_row_divergence(row_start(r), [&](int i, double d) { m = std::max(m, s[i] ? 0.0 : std::abs(d)); });
+      row_max[static_cast<std::size_t>(r)] = m;
+    });
+    double m = 0.0;
+    for (double v : row_max) m = std::max(m, v);
+    return m;
   }
   // Σ ρ_smoke h^Dim (smoke mass).
   double smoke_mass() const {

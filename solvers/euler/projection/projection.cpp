@@ -24,19 +24,16 @@ ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho)
   const PoissonLevel<Dim>& A = A_;
   // 1. right-hand side, eq. (12)-(13)
   const double scale = -rho * g.h * g.h / dt;
-  const Field<Dim>& shape = g.density;
   std::vector<double> row_max(static_cast<std::size_t>(A.rows()), 0.0);
   A.for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
-    IVec<Dim> c = shape.coord(r * g.n[0]);
+    const std::uint8_t* solid = g.solid.data() + r * g.n[0];
     double m = 0.0;
-    for (int i = 0; i < g.n[0]; ++i) {
-      c[0] = i;
+    g.for_row_divergence(g.row_start(r), [&](int i, double d) {
+      if (solid[i]) return;
       const std::ptrdiff_t pc = base + i;
-      if (g.solid[static_cast<std::size_t>(shape.index(c))]) continue;
-      const double d = g.divergence(c);
       m = std::max(m, std::abs(d));
       b_[pc] = A.diag[pc] > 0 ? scale * d : 0.0;  // an isolated fluid cell has no equation
-    }
+    });
     row_max[static_cast<std::size_t>(r)] = m;
   });
   s.max_divergence_before = *std::max_element(row_max.begin(), row_max.end());
@@ -57,14 +54,17 @@ ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho)
     Field<Dim>& u = g.vel[a];
     const std::ptrdiff_t st = A.stride[a];
     const std::vector<double>& link = A.cp[a];
-    maybe_parallel_for(u.count() / u.size[0], u.count(), [&](std::ptrdiff_t r) {
-      IVec<Dim> f = u.coord(r * u.size[0]);
-      for (int i = 0; i < u.size[0]; ++i) {
-        f[0] = i;
-        if (f[a] == 0 || f[a] == g.n[a]) continue;
-        const std::ptrdiff_t pc = A.padded(f);  // cell on the high side of the face
-        if (link[pc - st] <= 0) continue;       // a boundary face keeps its value
-        u.data[static_cast<std::size_t>(r * u.size[0] + i)] -= k * (p_[pc] - p_[pc - st]);
+    const int nx = u.size[0];
+    maybe_parallel_for(u.count() / nx, u.count(), [&](std::ptrdiff_t r) {
+      const IVec<Dim> f = u.coord(r * nx);  // face (0, j[, k]) of the row
+      if (a > 0 && (f[a] == 0 || f[a] == g.n[a])) return;  // domain walls keep their values
+      const int i0 = a == 0 ? 1 : 0, i1 = a == 0 ? nx - 1 : nx;
+      const std::ptrdiff_t p0 = A.padded(f);  // the cell on the high side of face i is p0 + i
+      double* ur = u.data.data() + r * nx;
+      for (int i = i0; i < i1; ++i) {
+        const std::ptrdiff_t pc = p0 + i;
+        if (link[pc - st] <= 0) continue;  // a boundary face keeps its value
+        ur[i] -= k * (p_[pc] - p_[pc - st]);
       }
     });
   }
