@@ -246,6 +246,11 @@ struct PoissonLevel {
   }
   // Removes the mean of v over each connected region (projects onto the range of A).
   void remove_null_space(std::vector<double>& v) const {
+    remove_null_space(v, [](std::ptrdiff_t, double, double) {});
+  }
+  // The same, calling seen(c, before, after) for every cell of a fluid region.
+  template <class Seen>
+  void remove_null_space(std::vector<double>& v, Seen&& seen) const {
     std::vector<double> sum(static_cast<std::size_t>(components), 0.0);
     std::vector<std::ptrdiff_t> count(static_cast<std::size_t>(components), 0);
     for (std::ptrdiff_t c = 0; c < size; ++c)
@@ -255,7 +260,11 @@ struct PoissonLevel {
       }
     for (int k = 0; k < components; ++k) sum[static_cast<std::size_t>(k)] /= static_cast<double>(count[static_cast<std::size_t>(k)]);
     for (std::ptrdiff_t c = 0; c < size; ++c)
-      if (component[c] >= 0) v[c] -= sum[static_cast<std::size_t>(component[c])];
+      if (component[c] >= 0) {
+        const double before = v[c];
+        v[c] -= sum[static_cast<std::size_t>(component[c])];
+        seen(c, before, v[c]);
+      }
   }
 };
 

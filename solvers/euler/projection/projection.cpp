@@ -38,11 +38,10 @@ ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho)
   });
   s.max_divergence_before = *std::max_element(row_max.begin(), row_max.end());
   if (params_.compatible_rhs) {
-    std::vector<double> before = b_;
-    A.remove_null_space(b_);
     double mean = 0.0;
-    for (std::ptrdiff_t c = 0; c < A.size; ++c)
-      if (A.diag[c] > 0) { mean = std::max(mean, std::abs((before[c] - b_[c]) / scale)); }
+    A.remove_null_space(b_, [&](std::ptrdiff_t c, double before, double after) {
+      if (A.diag[c] > 0) mean = std::max(mean, std::abs((before - after) / scale));
+    });
     s.mean_divergence = mean;
   }
   // 2. solve A p = b from p = 0 (no warm start: every solver gets the same problem)

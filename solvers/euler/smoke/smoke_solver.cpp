@@ -88,7 +88,9 @@ void SmokeSolver<Dim>::apply_sources() {
 // old velocity; velocities are interpolated linearly, as in the framework.
 template <int Dim>
 void SmokeSolver<Dim>::advect_velocity() {
-  for (int a = 0; a < Dim; ++a) old_.vel[a].data = grid_.vel[a].data;
+  // The old velocity moves to old_ (a swap, not a copy): advect() overwrites every face of
+  // grid_.vel[a], so what the swap leaves there is never read.
+  for (int a = 0; a < Dim; ++a) old_.vel[a].data.swap(grid_.vel[a].data);
   for (int a = 0; a < Dim; ++a) advect(old_, old_.vel[a], grid_.vel[a], p_.dt, p_.advection, Interpolation::Linear, a);
 }
 
@@ -103,14 +105,16 @@ void SmokeSolver<Dim>::add_buoyancy() {
   const std::ptrdiff_t s = grid_.density.stride(up);
   const int rows_len = v.size[0];
   maybe_parallel_for(v.count() / rows_len, v.count(), [&](std::ptrdiff_t r) {
-    IVec<Dim> f = v.coord(r * rows_len);
+    const IVec<Dim> f = v.coord(r * rows_len);  // face (0, …) of the row
+    if (f[up] == 0 || f[up] == grid_.n[up]) return;  // the floor and ceiling walls
+    const std::ptrdiff_t hi = grid_.density.index(f), lo = hi - s;  // the cells above and below
+    const double* rho_data = grid_.density.data.data();
+    const double* T_data = grid_.temperature.data.data();
+    double* vr = v.data.data() + r * rows_len;
     for (int i = 0; i < rows_len; ++i) {
-      f[0] = i;
-      if (f[up] == 0 || f[up] == grid_.n[up]) continue;
-      const std::ptrdiff_t hi = grid_.density.index(f), lo = hi - s;
-      const double rho = 0.5 * (grid_.density.data[lo] + grid_.density.data[hi]);
-      const double T = 0.5 * (grid_.temperature.data[lo] + grid_.temperature.data[hi]);
-      v.data[static_cast<std::size_t>(r * rows_len + i)] += p_.dt * (-p_.alpha * rho + p_.beta * (T - p_.ambient_temperature));
+      const double rho = 0.5 * (rho_data[lo + i] + rho_data[hi + i]);
+      const double T = 0.5 * (T_data[lo + i] + T_data[hi + i]);
+      vr[i] += p_.dt * (-p_.alpha * rho + p_.beta * (T - p_.ambient_temperature));
     }
   });
 }
@@ -178,8 +182,14 @@ void SmokeSolver<Dim>::advect_scalars() {
   for (int a = 0; a < Dim; ++a) scalar_cells_ *= std::max(0, box.hi[a] - box.lo[a]);
   // Density and temperature share their departure points: one back-trace for both.
   const bool temp = p_.beta != 0 || !p_.skips.temperature;
-  scratch_ = grid_.density;
-  if (temp) scratch_t_ = grid_.temperature;
+  // Samples outside the box keep their values: the destinations start as copies, unless the
+  // box covers every sample and the advection overwrites them all.
+  const bool whole = box.lo == IVec<Dim>(0) && box.hi == grid_.n;
+  auto prepare = [&](Field<Dim>& scratch, const Field<Dim>& src) {
+    if (!whole || scratch.data.size() != src.data.size()) scratch = src;
+  };
+  prepare(scratch_, grid_.density);
+  if (temp) prepare(scratch_t_, grid_.temperature);
   const Field<Dim>* src[2] = {&grid_.density, &grid_.temperature};
   Field<Dim>* dst[2] = {&scratch_, &scratch_t_};
   advect_semi_lagrangian(grid_, src, dst, temp ? 2 : 1, p_.dt, p_.advection.backtrace, p_.scalar_interpolation, box);
