@@ -50,10 +50,12 @@ void Multigrid<Dim>::build(const PoissonLevel<Dim>& fine, int smoothing) {
         t.other[a][static_cast<std::size_t>(i)] = O;
       }
     }
+    t.x_halved = ratio[0] == 2;
     t.planes = nc[Dim - 1];
     t.fine_planes.assign(static_cast<std::size_t>(t.planes), {});
     for (int k = 0; k < f->n[Dim - 1]; ++k) t.fine_planes[static_cast<std::size_t>(k / ratio[Dim - 1])].push_back(k);
     t.allowed.assign(static_cast<std::size_t>(f->size), 0);
+    t.interior.assign(static_cast<std::size_t>(f->size), 0);
     for (std::ptrdiff_t id = 0; id < volume<Dim>(f->n); ++id) {
       const IVec<Dim> fc = fshape.coord(id);
       const std::ptrdiff_t fp = f->padded(fc);
@@ -64,6 +66,7 @@ void Multigrid<Dim>::build(const PoissonLevel<Dim>& fine, int smoothing) {
         if (link > 0) bits |= static_cast<std::uint8_t>(1u << a);
       }
       t.allowed[static_cast<std::size_t>(fp)] = bits;
+      t.interior[static_cast<std::size_t>(fp)] = f->active[static_cast<std::size_t>(fp)] && bits == (1u << Dim) - 1u;
     }
     coarse_.push_back(std::move(c));
     transfer_.push_back(std::move(t));
@@ -144,6 +147,41 @@ struct RowContext {
   }
 };
 
+// The weights of a fine cell with x offsets own0/other0 and allowed bits m on `row`.
+template <int Dim>
+static inline void fill_cell_weights(const RowContext<Dim>& row, std::ptrdiff_t own0, std::ptrdiff_t other0, unsigned m,
+                                     CellWeights<Dim>& cw) {
+  cw.off[0][0] = own0;
+  cw.off[0][1] = other0;
+  for (int a = 0; a < Dim; ++a) {
+    if (a > 0) {
+      cw.off[a][0] = row.row_off[a - 1][0];
+      cw.off[a][1] = row.row_off[a - 1][1];
+    }
+    const bool use = (m >> a) & 1u;
+    cw.w[a][0] = use ? 0.75 : 1.0;
+    cw.w[a][1] = use ? 0.25 : 0.0;
+  }
+}
+
+// Σ of the 2^Dim weighted coarse values around a fine cell (the prolongation of one cell).
+template <int Dim>
+static inline double gather_weighted(const double* in, const CellWeights<Dim>& cw) {
+  double s = 0.0;
+  if constexpr (Dim == 2) {
+    for (int b = 0; b < 2; ++b)
+      for (int a = 0; a < 2; ++a) s += cw.w[1][b] * cw.w[0][a] * in[cw.off[1][b] + cw.off[0][a]];
+  } else {
+    for (int c = 0; c < 2; ++c)
+      for (int b = 0; b < 2; ++b) {
+        const double wcb = cw.w[2][c] * cw.w[1][b];
+        const std::ptrdiff_t o = cw.off[2][c] + cw.off[1][b];
+        for (int a = 0; a < 2; ++a) s += wcb * cw.w[0][a] * in[o + cw.off[0][a]];
+      }
+  }
+  return s;
+}
+
 // Visits every fine cell of one fine row with its weights: f(fine padded index, weights).
 // On a separable row, a cell whose ¼ neighbours are all linked (the interior) goes to
 // interior(fine padded index, own x offset, other x offset) instead, without the weights
@@ -162,18 +200,68 @@ static inline void for_row_weights(const PoissonLevel<Dim>& F, const typename Mu
       interior(fid, own0, other0);
       continue;
     }
-    cw.off[0][0] = own0;
-    cw.off[0][1] = other0;
-    for (int a = 0; a < Dim; ++a) {
-      if (a > 0) {
-        cw.off[a][0] = row.row_off[a - 1][0];
-        cw.off[a][1] = row.row_off[a - 1][1];
-      }
-      const bool use = (m >> a) & 1u;
-      cw.w[a][0] = use ? 0.75 : 1.0;
-      cw.w[a][1] = use ? 0.25 : 0.0;
-    }
+    fill_cell_weights<Dim>(row, own0, other0, m, cw);
     f(fid, cw);
+  }
+}
+
+// The scatter of one fine cell's value v with its 2^Dim weights into the coarse vector.
+template <int Dim>
+static inline void scatter_weighted(double* out, const CellWeights<Dim>& cw, double v) {
+  if constexpr (Dim == 2) {
+    for (int b = 0; b < 2; ++b)
+      for (int a = 0; a < 2; ++a) out[cw.off[1][b] + cw.off[0][a]] += cw.w[1][b] * cw.w[0][a] * v;
+  } else {
+    for (int c = 0; c < 2; ++c)
+      for (int b = 0; b < 2; ++b) {
+        const double wcb = cw.w[2][c] * cw.w[1][b];
+        const std::ptrdiff_t o = cw.off[2][c] + cw.off[1][b];
+        for (int a = 0; a < 2; ++a) out[o + cw.off[0][a]] += wcb * cw.w[0][a] * v;
+      }
+  }
+}
+
+// restrict_with's work on one separable fine row whose x axis is halved, in three passes with
+// no per-cell dispatch:
+//  1. the residuals of the interior cells into V (V[i + 1] for fine cell i; 0 for every other
+//     cell, and at both ends);
+//  2. the other cells with an equation scatter their 2^Dim weighted residuals, in x order;
+//  3. coarse cell I takes ¼, ¾, ¾, ¼ of fine cells 2I−1, 2I, 2I+1, 2I+2 (T[I + 1], summed in
+//     that order), and T goes into the 2^(Dim−1) coarse rows with their full weights.
+// These are the sums, in the same order, that the cell-by-cell scatter forms: a fine cell's
+// contributions reach T in x order, and the zeros that V holds for the other cells add +0·¼ to
+// sums that start at +0, which changes no bit.
+template <int Dim, class Stencil>
+static void restrict_row_halved(const PoissonLevel<Dim>& F, const PoissonLevel<Dim>& C,
+                                const typename Multigrid<Dim>::Transfer& t, const RowContext<Dim>& row,
+                                const Stencil& st, const double* bp, const double* xp, double* out) {
+  const int nx = F.n[0];
+  const std::ptrdiff_t base = row.base;
+  const std::uint8_t* interior = t.interior.data() + base;
+  double V[2 * RowContext<Dim>::kMaxCoarseRow + 4];
+  V[0] = V[nx + 1] = V[nx + 2] = 0.0;
+  for (int i = 0; i < nx; ++i) {
+    const std::ptrdiff_t c = base + i;
+    const double r = bp[c] - (st.diag(c) * xp[c] - st.sum(xp, c));
+    V[i + 1] = interior[i] ? r : 0.0;
+  }
+  CellWeights<Dim> cw;
+  for (int i = 0; i < nx; ++i) {
+    const std::ptrdiff_t c = base + i;
+    if (interior[i] || !F.active[static_cast<std::size_t>(c)]) continue;
+    fill_cell_weights<Dim>(row, t.own[0][static_cast<std::size_t>(i)] + 1, t.other[0][static_cast<std::size_t>(i)] + 1,
+                           t.allowed[static_cast<std::size_t>(c)], cw);
+    scatter_weighted<Dim>(out, cw, bp[c] - (st.diag(c) * xp[c] - st.sum(xp, c)));
+  }
+  double T[RowContext<Dim>::kMaxCoarseRow];
+  const int ncx = C.n[0];
+  T[0] = T[ncx + 1] = 0.0;
+  for (int I = 0; I < ncx; ++I)
+    T[I + 1] = (((0.0 + 0.25 * V[2 * I]) + 0.75 * V[2 * I + 1]) + 0.75 * V[2 * I + 2]) + 0.25 * V[2 * I + 3];
+  for (int corner = 0; corner < (1 << (Dim - 1)); ++corner) {
+    double* o = out + row.corner_off[corner];
+    const double w = row.corner_w[corner];
+    for (std::ptrdiff_t I = 0; I < C.np[0]; ++I) o[I] += w * T[I];
   }
 }
 
@@ -207,6 +295,10 @@ void Multigrid<Dim>::restrict_with(int l, const Stencil& st, const std::vector<d
       for (int k : t.fine_planes[static_cast<std::size_t>(K)])
         for (std::ptrdiff_t rr = 0; rr < rows_per_plane; ++rr) {
           const RowContext<Dim> row(F, C, t, k * rows_per_plane + rr);
+          if (row.separable && t.x_halved) {
+            restrict_row_halved(F, C, t, row, st, fb.data(), xp, out);
+            continue;
+          }
           // Interior cells are restricted separably: along x into the row buffer T, then T
           // into the 2^(Dim−1) coarse rows with their full weights; the others scatter their
           // 2^Dim weighted values directly.
@@ -217,20 +309,7 @@ void Multigrid<Dim>::restrict_with(int l, const Stencil& st, const std::vector<d
             const double v = residual_at(fid);
             T[own] += 0.75 * v;
             T[other] += 0.25 * v;
-          }, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
-            const double v = residual_at(fid);
-            if constexpr (Dim == 2) {
-              for (int b = 0; b < 2; ++b)
-                for (int a = 0; a < 2; ++a) out[cw.off[1][b] + cw.off[0][a]] += cw.w[1][b] * cw.w[0][a] * v;
-            } else {
-              for (int c = 0; c < 2; ++c)
-                for (int b = 0; b < 2; ++b) {
-                  const double wcb = cw.w[2][c] * cw.w[1][b];
-                  const std::ptrdiff_t o = cw.off[2][c] + cw.off[1][b];
-                  for (int a = 0; a < 2; ++a) out[o + cw.off[0][a]] += wcb * cw.w[0][a] * v;
-                }
-            }
-          });
+          }, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) { scatter_weighted<Dim>(out, cw, residual_at(fid)); });
           if (row.separable)
             for (int corner = 0; corner < (1 << (Dim - 1)); ++corner) {
               double* o = out + row.corner_off[corner];
@@ -265,23 +344,30 @@ void Multigrid<Dim>::prolong_add(int l, const std::vector<double>& cx, std::vect
         for (std::ptrdiff_t I = 0; I < C.np[0]; ++I) R[I] += w * o[I];
       }
     }
+    if (row.separable && t.x_halved) {
+      // x halved: fine cells 2I and 2I+1 take ¾ of coarse cell I and ¼ of I−1 and I+1
+      // (padded R indices I+1, I, I+2) in one pass with no per-cell dispatch; the cells that
+      // are not interior keep their value in it and are done after it, one by one.
+      const std::uint8_t* interior = t.interior.data() + row.base;
+      double* x = fx.data() + row.base;
+      for (int i = 0; i < F.n[0]; ++i) {
+        const int I = i >> 1;
+        const double add = 0.75 * R[I + 1] + 0.25 * R[(i & 1) ? I + 2 : I];
+        x[i] = interior[i] ? x[i] + add : x[i];
+      }
+      CellWeights<Dim> cw;
+      for (int i = 0; i < F.n[0]; ++i) {
+        const std::ptrdiff_t c = row.base + i;
+        if (interior[i] || !F.active[static_cast<std::size_t>(c)]) continue;
+        fill_cell_weights<Dim>(row, t.own[0][static_cast<std::size_t>(i)] + 1,
+                               t.other[0][static_cast<std::size_t>(i)] + 1, t.allowed[static_cast<std::size_t>(c)], cw);
+        x[i] += gather_weighted<Dim>(in, cw);
+      }
+      return;
+    }
     for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, std::ptrdiff_t own, std::ptrdiff_t other) {
       fx[fid] += 0.75 * R[own] + 0.25 * R[other];
-    }, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
-      double s = 0.0;
-      if constexpr (Dim == 2) {
-        for (int b = 0; b < 2; ++b)
-          for (int a = 0; a < 2; ++a) s += cw.w[1][b] * cw.w[0][a] * in[cw.off[1][b] + cw.off[0][a]];
-      } else {
-        for (int c = 0; c < 2; ++c)
-          for (int b = 0; b < 2; ++b) {
-            const double wcb = cw.w[2][c] * cw.w[1][b];
-            const std::ptrdiff_t o = cw.off[2][c] + cw.off[1][b];
-            for (int a = 0; a < 2; ++a) s += wcb * cw.w[0][a] * in[o + cw.off[0][a]];
-          }
-      }
-      fx[fid] += s;
-    });
+    }, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) { fx[fid] += gather_weighted<Dim>(in, cw); });
   });
 }
 

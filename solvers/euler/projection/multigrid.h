@@ -40,6 +40,9 @@ class Multigrid {
     std::array<std::vector<int>, Dim> own, other;
     // fine padded cell: bit a set if the ¼ neighbour on axis a exists and is used
     std::vector<std::uint8_t> allowed;
+    // fine padded cell: 1 if it has an equation and all its ¼ neighbours are used
+    std::vector<std::uint8_t> interior;
+    bool x_halved = false;  // axis 0 coarsened (ratio 2)
     int planes = 0;  // coarse cells along the last axis
     std::vector<std::vector<int>> fine_planes;  // per coarse plane (last axis) its fine planes
   };
