@@ -150,22 +150,22 @@ struct PoissonLevel {
     }
   };
 
-  // The unit-link stencil: the same sum without weights, and the diagonal (the number of
-  // links, ≤ 2·Dim) from one byte per cell through a table holding exactly the values
-  // finalize() computed (k and 1.0/k): a Gauss–Seidel half sweep then reads x, b and a byte
-  // per cell instead of x, b and two more doubles.
+  // The unit-link stencil: the same sum without weights, and the inverse diagonal (1/k for
+  // k ≤ 2·Dim links) from one byte per cell through a table holding exactly the values
+  // finalize() computed: a Gauss–Seidel half sweep (a strided loop that does not vectorise)
+  // then reads x, b and a byte per cell instead of x, b and a double. The diagonal itself
+  // comes from its array: the loops that use it (A x, residuals) vectorise, and a table
+  // lookup would make them gather.
   struct UnitStencil {
     std::ptrdiff_t s[Dim];
     const std::uint8_t* k;
-    double d_of[2 * Dim + 1], id_of[2 * Dim + 1];
-    explicit UnitStencil(const PoissonLevel& L) : k(L.link_count.data()) {
+    const double* d;
+    double id_of[2 * Dim + 1];
+    explicit UnitStencil(const PoissonLevel& L) : k(L.link_count.data()), d(L.diag.data()) {
       for (int a = 0; a < Dim; ++a) s[a] = L.stride[a];
-      for (int j = 0; j <= 2 * Dim; ++j) {
-        d_of[j] = static_cast<double>(j);
-        id_of[j] = j > 0 ? 1.0 / static_cast<double>(j) : 0.0;
-      }
+      for (int j = 0; j <= 2 * Dim; ++j) id_of[j] = j > 0 ? 1.0 / static_cast<double>(j) : 0.0;
     }
-    double diag(std::ptrdiff_t c) const { return d_of[k[c]]; }
+    double diag(std::ptrdiff_t c) const { return d[c]; }
     double inv_diag(std::ptrdiff_t c) const { return id_of[k[c]]; }
     double sum(const double* x, std::ptrdiff_t c) const {
       double t = x[c + 1] + x[c - 1];
@@ -192,8 +192,11 @@ struct PoissonLevel {
     with_stencil([&](const auto& st) {
       for_rows([&](std::ptrdiff_t, std::ptrdiff_t b) {
         for (std::ptrdiff_t c = b; c < b + n[0]; ++c) {
-          const double d = st.diag(c);
-          yp[c] = d > 0 ? d * xp[c] - st.sum(xp, c) : 0.0;
+          // The sum is formed on every cell (it reads only padded storage) and the select
+          // comes after it: loads under the condition would keep the loop from vectorising
+          // (A x at 64³: 0.47 → 0.17 ms).
+          const double d = st.diag(c), s = st.sum(xp, c);
+          yp[c] = d > 0 ? d * xp[c] - s : 0.0;
         }
       });
     });
@@ -206,8 +209,8 @@ struct PoissonLevel {
     with_stencil([&](const auto& st) {
       for_rows([&](std::ptrdiff_t, std::ptrdiff_t base) {
         for (std::ptrdiff_t c = base; c < base + n[0]; ++c) {
-          const double d = st.diag(c);
-          rp[c] = d > 0 ? bp[c] - (d * xp[c] - st.sum(xp, c)) : 0.0;
+          const double d = st.diag(c), r = bp[c] - (d * xp[c] - st.sum(xp, c));  // unconditional, as in apply()
+          rp[c] = d > 0 ? r : 0.0;
         }
       });
     });
