@@ -77,8 +77,10 @@ PoissonLevel<2> plate_system(int nx, int ny) {
   return build_fine_level<2>(g.n, g.solid);
 }
 
-// The fine level's unit-link stencil (no weight arrays read) gives the same bits as the
-// weighted stencil for vectors that are 0 where there is no equation (solids, ghosts).
+// The fine level's unit-link stencil (no weight arrays read; its plain Gauss–Seidel half
+// sweeps four cells at a time, unit_gauss_seidel_row.h, with a scalar tail on these 13-cell
+// rows) gives the same bits as the weighted stencil for vectors that are 0 where there is no
+// equation (solids, ghosts).
 TEST(Poisson, UnitLinkStencilEqualsTheWeightedOne) {
   MacGrid<3> g({13, 11, 9}, 1.0);
   for (std::ptrdiff_t id = 0; id < g.cell_count(); ++id) {

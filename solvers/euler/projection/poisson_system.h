@@ -23,11 +23,13 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "core/parallel.h"
 #include "euler/grid/field.h"
 #include "euler/grid/loops.h"
+#include "euler/projection/unit_gauss_seidel_row.h"
 
 namespace lumiflow::euler {
 
@@ -220,10 +222,14 @@ struct PoissonLevel {
     double* xp = x.data();
     const double* bp = b.data();
     const bool plain = omega == 1.0;
+    std::ptrdiff_t strides[Dim];
+    for (int a = 0; a < Dim; ++a) strides[a] = stride[a];
     with_stencil([&](const auto& st) {
       for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
         const std::ptrdiff_t first = (colour + row_parity[static_cast<std::size_t>(r)]) & 1;
-        if (plain) {
+        if (plain && std::is_same_v<std::decay_t<decltype(st)>, UnitStencil>) {
+          unit_gauss_seidel_row<Dim>(xp, bp, inv_diag.data(), base + first, base + n[0], strides);
+        } else if (plain) {
           for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = st.inv_diag(c) * (bp[c] + st.sum(xp, c));
         } else {
           for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) {
