@@ -45,6 +45,7 @@ struct PoissonLevel {
   std::vector<std::uint8_t> row_parity;   // (j + k) mod 2
   std::vector<int> component;             // connected fluid region, -1 elsewhere
   int components = 0;
+  std::vector<std::ptrdiff_t> component_size;  // cells of each region
   std::ptrdiff_t unknowns = 0;            // cells with an equation
   bool unit_links = false;                // weights 0/1 as on the fine level (see above)
   std::vector<std::uint8_t> link_count;   // unit links: diag as a byte (filled by finalize)
@@ -129,6 +130,9 @@ struct PoissonLevel {
         }
       }
     }
+    component_size.assign(static_cast<std::size_t>(components), 0);
+    for (int k : component)
+      if (k >= 0) ++component_size[static_cast<std::size_t>(k)];
   }
 
   // The stencil with its arrays hoisted into locals (the hot loops use this): the
@@ -261,13 +265,17 @@ struct PoissonLevel {
   template <class Seen>
   void remove_null_space(std::vector<double>& v, Seen&& seen) const {
     std::vector<double> sum(static_cast<std::size_t>(components), 0.0);
-    std::vector<std::ptrdiff_t> count(static_cast<std::size_t>(components), 0);
-    for (std::ptrdiff_t c = 0; c < size; ++c)
-      if (component[c] >= 0) {
-        sum[static_cast<std::size_t>(component[c])] += v[c];
-        ++count[static_cast<std::size_t>(component[c])];
-      }
-    for (int k = 0; k < components; ++k) sum[static_cast<std::size_t>(k)] /= static_cast<double>(count[static_cast<std::size_t>(k)]);
+    if (components == 1) {  // the usual case: the sum in a register, not through memory
+      double s = 0.0;
+      for (std::ptrdiff_t c = 0; c < size; ++c)
+        if (component[c] >= 0) s += v[c];
+      sum[0] = s;
+    } else {
+      for (std::ptrdiff_t c = 0; c < size; ++c)
+        if (component[c] >= 0) sum[static_cast<std::size_t>(component[c])] += v[c];
+    }
+    for (int k = 0; k < components; ++k)
+      sum[static_cast<std::size_t>(k)] /= static_cast<double>(component_size[static_cast<std::size_t>(k)]);
     for (std::ptrdiff_t c = 0; c < size; ++c)
       if (component[c] >= 0) {
         const double before = v[c];

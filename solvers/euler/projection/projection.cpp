@@ -38,11 +38,13 @@ ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho)
   });
   s.max_divergence_before = *std::max_element(row_max.begin(), row_max.end());
   if (params_.compatible_rhs) {
-    double mean = 0.0;
+    // max |Δb / scale| = max |Δb| / |scale|: division by a positive number is monotone
+    // (and exact in sign), so dividing once gives the same bits as dividing every cell.
+    double removed = 0.0;
     A.remove_null_space(b_, [&](std::ptrdiff_t c, double before, double after) {
-      if (A.diag[c] > 0) mean = std::max(mean, std::abs((before - after) / scale));
+      if (A.diag[c] > 0) removed = std::max(removed, std::abs(before - after));
     });
-    s.mean_divergence = mean;
+    s.mean_divergence = removed / std::abs(scale);
   }
   // 2. solve A p = b from p = 0 (no warm start: every solver gets the same problem)
   std::fill(p_.begin(), p_.end(), 0.0);
@@ -58,12 +60,14 @@ ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho)
       const IVec<Dim> f = u.coord(r * nx);  // face (0, j[, k]) of the row
       if (a > 0 && (f[a] == 0 || f[a] == g.n[a])) return;  // domain walls keep their values
       const int i0 = a == 0 ? 1 : 0, i1 = a == 0 ? nx - 1 : nx;
-      const std::ptrdiff_t p0 = A.padded(f);  // the cell on the high side of face i is p0 + i
+      // the cell on the high side of face i is p0 + i, the one on the low side p0 + i − st
+      const double* hi = p_.data() + A.padded(f);
+      const double* lo = hi - st;
+      const double* w = link.data() + (A.padded(f) - st);
       double* ur = u.data.data() + r * nx;
       for (int i = i0; i < i1; ++i) {
-        const std::ptrdiff_t pc = p0 + i;
-        if (link[pc - st] <= 0) continue;  // a boundary face keeps its value
-        ur[i] -= k * (p_[pc] - p_[pc - st]);
+        const double updated = ur[i] - k * (hi[i] - lo[i]);
+        ur[i] = w[i] > 0 ? updated : ur[i];  // a boundary face keeps its value
       }
     });
   }
