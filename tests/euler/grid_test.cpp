@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "core/rng.h"
 #include "euler/grid/mac_grid.h"
 
 namespace lumiflow::euler {
@@ -106,6 +107,40 @@ TEST(Interpolation, BranchFreeCubicEqualsTheBranchyClamp) {
 // at positions inside, on and beyond the lattice, including NaN, and on rows that lie on the
 // lattice along y, z or both (where it leaves those axes out; the data has no zeros, so no
 // sign of zero can differ).
+// The four-lane sample_linear4 (linear4.h) gives sample_linear's bits in every lane, in 2D
+// and 3D, on staggered layouts, at positions inside, on and beyond the lattice and at NaN.
+template <int Dim>
+void check_sample_linear4() {
+  Rng rng(11, {static_cast<std::uint64_t>(Dim)});
+  for (int axis = 0; axis < Dim; ++axis) {
+    RVec<Dim> off(0.5);
+    off[axis] = 0.0;
+    IVec<Dim> n(5);
+    n[0] = 7;
+    n[axis] += 1;
+    Field<Dim> f(n, off);
+    for (double& v : f.data) v = rng.uniform() - 0.4;
+    const double h = 0.3, inv_h = 1.0 / h;
+    for (int trial = 0; trial < 500; ++trial) {
+      RVec<Dim> x[4];
+      Double4 x4[Dim];
+      for (int k = 0; k < 4; ++k)
+        for (int a = 0; a < Dim; ++a) {
+          const double u = rng.uniform();
+          x[k][a] = u < 0.05 ? std::nan("") : u < 0.15 ? std::round(u * 40.0) * 0.5 * h : (1.3 * u - 0.15) * n[a] * h;
+          x4[a][k] = x[k][a];
+        }
+      const Double4 v = sample_linear4<Dim>(f, f.data.data(), x4, inv_h);
+      for (int k = 0; k < 4; ++k)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(v[k]), std::bit_cast<std::uint64_t>(sample_linear(f, x[k], inv_h)))
+            << "axis " << axis << " trial " << trial << " lane " << k;
+    }
+  }
+}
+
+TEST(Interpolation, FourLaneLinearEqualsSampleLinear2D) { check_sample_linear4<2>(); }
+TEST(Interpolation, FourLaneLinearEqualsSampleLinear3D) { check_sample_linear4<3>(); }
+
 TEST(Interpolation, RowSamplerEqualsSampleLinear) {
   const double h = 0.5, inv_h = 1.0 / h;
   int checked = 0, on_lattice = 0;
@@ -117,10 +152,19 @@ TEST(Interpolation, RowSamplerEqualsSampleLinear) {
         on_lattice += (y * inv_h - off[1]) == std::floor(y * inv_h - off[1]) ||
                       (z * inv_h - off[2]) == std::floor(z * inv_h - off[2]);
         const RowLinearSampler<3> row(f, RVec<3>{123.0, y, z}, inv_h);
-        for (double x : {-0.5, 0.0, 0.185, 0.37, 1.0, 2.22, 2.59, 7.0, std::nan("")}) {
+        const double xs[] = {-0.5, 0.0, 0.185, 0.37, 1.0, 2.22, 2.59, 7.0, std::nan("")};
+        for (double x : xs) {
           const double a = row.at(x, inv_h), b = sample_linear(f, RVec<3>{x, y, z}, inv_h);
           ASSERT_EQ(std::bit_cast<std::uint64_t>(a), std::bit_cast<std::uint64_t>(b)) << x << " " << y << " " << z;
           ++checked;
+        }
+        // The four-lane version, on windows of four of the same positions.
+        for (int w = 0; w + 4 <= 9; ++w) {
+          const Double4 x4{xs[w], xs[w + 1], xs[w + 2], xs[w + 3]};
+          const Double4 v = row.at4(x4, inv_h);
+          for (int k = 0; k < 4; ++k)
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(v[k]), std::bit_cast<std::uint64_t>(row.at(xs[w + k], inv_h)))
+                << xs[w + k] << " " << y << " " << z;
         }
       }
     }

@@ -12,6 +12,7 @@
 // Departure points are clamped to the domain box [0, n h] (the framework clamps to (n−1)h on
 // every axis, a quirk that is not copied).
 #pragma once
+#include <stdexcept>
 #include <string>
 
 #include "core/param_reader.h"
@@ -78,6 +79,16 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
     rows *= box.hi[a] - box.lo[a];
   }
   const Field<Dim>& layout = *src[0];
+  // The fields' storage, hoisted: the stores to dst could otherwise alias the Field objects,
+  // and every sample would reload their data pointers.
+  constexpr int kMaxFields = 4;
+  if (count > kMaxFields) throw std::invalid_argument("advect_semi_lagrangian: at most 4 fields at once");
+  const double* in[kMaxFields];
+  double* out[kMaxFields];
+  for (int k = 0; k < count; ++k) {
+    in[k] = src[k]->data.data();
+    out[k] = dst[k]->data.data();
+  }
   maybe_parallel_for(rows, rows * nx * count, [&](std::ptrdiff_t r) {
     IVec<Dim> c;
     std::ptrdiff_t rest = r;
@@ -97,7 +108,24 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
       for (int a = 0; a < Dim; ++a)
         if (a != own_axis) row_velocity[a] = RowLinearSampler<Dim>(vel.vel[a], x_row, inv_h);
     const RVec<Dim> domain = vel.domain_size();
-    for (int i = 0; i < nx; ++i, ++id) {
+    int i = 0;
+    if (backtrace == Backtrace::Euler && interp == Interpolation::Linear) {
+      // Four samples at a time (linear4.h): the same operations lane by lane, same bits.
+      const double* own_data = own_axis >= 0 ? vel.vel[own_axis].data.data() : nullptr;
+      const Double4 zero = splat4(0.0), lanes = Double4{0.0, 1.0, 2.0, 3.0};
+      for (; i + 4 <= nx; i += 4, id += 4) {
+        Double4 x[Dim], from[Dim];
+        x[0] = (splat4(static_cast<double>(box.lo[0] + i)) + lanes + splat4(layout.offset[0])) * splat4(vel.h);
+        for (int a = 1; a < Dim; ++a) x[a] = splat4(x_row[a]);
+        for (int a = 0; a < Dim; ++a) {
+          const Double4 u = a == own_axis ? load4(own_data + id) : row_velocity[a].at4(x[0], inv_h);
+          const Double4 v = x[a] - splat4(dt) * u, size = splat4(domain[a]);
+          from[a] = v < zero ? zero : (size < v ? size : v);  // std::clamp(v, 0, size)
+        }
+        for (int k = 0; k < count; ++k) store4(out[k] + id, sample_linear4(layout, in[k], from, inv_h));
+      }
+    }
+    for (; i < nx; ++i, ++id) {
       c[0] = box.lo[0] + i;
       RVec<Dim> x = x_row;
       x[0] = (c[0] + layout.offset[0]) * vel.h;
@@ -114,10 +142,10 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
       // One stencil for all the fields (they share the layout).
       if (interp == Interpolation::Linear) {
         const LinearStencil<Dim> st(layout, from, inv_h);
-        for (int k = 0; k < count; ++k) dst[k]->data[static_cast<std::size_t>(id)] = interpolate(st, *src[k]);
+        for (int k = 0; k < count; ++k) out[k][id] = interpolate(st, in[k]);
       } else {
         const CubicStencil<Dim> st(layout, from, inv_h);
-        for (int k = 0; k < count; ++k) dst[k]->data[static_cast<std::size_t>(id)] = interpolate(st, *src[k]);
+        for (int k = 0; k < count; ++k) out[k][id] = interpolate(st, in[k]);
       }
     }
   });

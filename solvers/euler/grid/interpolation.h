@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "euler/grid/field.h"
+#include "euler/grid/linear4.h"
 
 namespace lumiflow::euler {
 
@@ -66,10 +67,10 @@ inline void stencil_range(const Field<Dim>& f, const RVec<Dim>& x, double inv_h,
 // Linear interpolation with the stencil's weights (the same stencil serves every field of
 // the same layout: density and temperature share their departure points).
 template <int Dim>
-inline double interpolate(const LinearStencil<Dim>& st, const Field<Dim>& f) {
+inline double interpolate(const LinearStencil<Dim>& st, const double* data) {
   const double* t = st.t;
   const std::ptrdiff_t* step = st.step;
-  const double* d = f.data.data() + st.base;
+  const double* d = data + st.base;
   if constexpr (Dim == 2) {
     const double a0 = d[0] + t[0] * (d[step[0]] - d[0]);
     const double a1 = d[step[1]] + t[0] * (d[step[1] + step[0]] - d[step[1]]);
@@ -82,6 +83,11 @@ inline double interpolate(const LinearStencil<Dim>& st, const Field<Dim>& f) {
     const double b0 = a00 + t[1] * (a10 - a00), b1 = a01 + t[1] * (a11 - a01);
     return b0 + t[2] * (b1 - b0);
   }
+}
+
+template <int Dim>
+inline double interpolate(const LinearStencil<Dim>& st, const Field<Dim>& f) {
+  return interpolate(st, f.data.data());
 }
 
 template <int Dim>
@@ -100,7 +106,9 @@ template <int Dim>
 class RowLinearSampler {
  public:
   RowLinearSampler() = default;
-  RowLinearSampler(const Field<Dim>& f, const RVec<Dim>& x_row, double inv_h) : f_(&f) {
+  RowLinearSampler(const Field<Dim>& f, const RVec<Dim>& x_row, double inv_h)
+      : data_(f.data.data()), offset0_(f.offset[0]), top_(static_cast<double>(f.size[0] - 1)),
+        last_base_(std::max(f.size[0] - 2, 0)) {
     RVec<Dim> x = x_row;
     x[0] = 0.0;
     proto_ = LinearStencil<Dim>(f, x, inv_h);
@@ -108,18 +116,17 @@ class RowLinearSampler {
     double t0;
     lattice_coordinate(f, x, inv_h, 0, b0, t0);
     proto_.base -= b0;  // the other axes' part of the base index
+    row_data_ = data_ + proto_.base;
     for (int a = 1; a < Dim; ++a)
       if (proto_.t[a] == 0.0) on_lattice_ |= 1u << a;
   }
   // The value at (x0, x_row[1], …).
   double at(double x0, double inv_h) const {
-    const int n = f_->size[0];
-    const double s0 = x0 * inv_h - f_->offset[0];
-    const double top = static_cast<double>(n - 1);
-    const double s = s0 > 0 ? (s0 < top ? s0 : top) : 0.0;  // as lattice_coordinate
-    const int b = std::min(static_cast<int>(s), std::max(n - 2, 0));
+    const double s0 = x0 * inv_h - offset0_;
+    const double s = s0 > 0 ? (s0 < top_ ? s0 : top_) : 0.0;  // as lattice_coordinate
+    const int b = std::min(static_cast<int>(s), last_base_);
     const double t0 = s - b;
-    const double* d = f_->data.data() + proto_.base + b;
+    const double* d = row_data_ + b;
     const std::ptrdiff_t sx = proto_.step[0];
     auto lx = [&](const double* p) { return p[0] + t0 * (p[sx] - p[0]); };  // as interpolate()
     if constexpr (Dim == 2) {
@@ -142,11 +149,50 @@ class RowLinearSampler {
     LinearStencil<Dim> st = proto_;
     st.base += b;
     st.t[0] = t0;
-    return interpolate(st, *f_);
+    return interpolate(st, data_);
+  }
+  // at() at four positions x0[lane], lane by lane the same operations (linear4.h).
+  Double4 at4(Double4 x0, double inv_h) const {
+    Long4 b;
+    Double4 t0;
+    lattice_coordinate4(x0, inv_h, offset0_, top_, last_base_, b, t0);
+    const double* d[4];
+    for (int k = 0; k < 4; ++k) d[k] = row_data_ + b[k];
+    const std::ptrdiff_t sx = proto_.step[0];
+    if constexpr (Dim == 2) {
+      if (on_lattice_ == 2u) return lerp_x4(d, 0, sx, t0);
+      const Double4 a0 = lerp_x4(d, 0, sx, t0), a1 = lerp_x4(d, proto_.step[1], sx, t0);
+      return a0 + splat4(proto_.t[1]) * (a1 - a0);
+    } else {
+      const std::ptrdiff_t sy = proto_.step[1], sz = proto_.step[2];
+      const Double4 t1 = splat4(proto_.t[1]), t2 = splat4(proto_.t[2]);
+      switch (on_lattice_) {
+        case 6u: return lerp_x4(d, 0, sx, t0);
+        case 4u: {
+          const Double4 a00 = lerp_x4(d, 0, sx, t0), a10 = lerp_x4(d, sy, sx, t0);
+          return a00 + t1 * (a10 - a00);
+        }
+        case 2u: {
+          const Double4 a00 = lerp_x4(d, 0, sx, t0), a01 = lerp_x4(d, sz, sx, t0);
+          return a00 + t2 * (a01 - a00);
+        }
+        default: {
+          const Double4 a00 = lerp_x4(d, 0, sx, t0), a10 = lerp_x4(d, sy, sx, t0);
+          const Double4 a01 = lerp_x4(d, sz, sx, t0), a11 = lerp_x4(d, sy + sz, sx, t0);
+          const Double4 b0 = a00 + t1 * (a10 - a00), b1 = a01 + t1 * (a11 - a01);
+          return b0 + t2 * (b1 - b0);
+        }
+      }
+    }
   }
 
  private:
-  const Field<Dim>* f_ = nullptr;
+  // The field's values and x lattice, copied in: stores the caller makes between samples
+  // could alias the Field object, and every sample would reload them from it.
+  const double* data_ = nullptr;
+  const double* row_data_ = nullptr;  // data_ + the other axes' part of the base index
+  double offset0_ = 0.0, top_ = 0.0;
+  int last_base_ = 0;
   LinearStencil<Dim> proto_;
   unsigned on_lattice_ = 0;  // bit a: the row's fraction on axis a is 0
 };
@@ -189,8 +235,7 @@ struct CubicStencil {
 };
 
 template <int Dim>
-inline double interpolate(const CubicStencil<Dim>& st, const Field<Dim>& f) {
-  const double* d = f.data.data();
+inline double interpolate(const CubicStencil<Dim>& st, const double* d) {
   const auto& off = st.off;
   auto row = [&](std::ptrdiff_t o) {
     return monotone_cubic_1d(d[o + off[0][0]], d[o + off[0][1]], d[o + off[0][2]], d[o + off[0][3]], st.t[0]);
@@ -208,6 +253,11 @@ inline double interpolate(const CubicStencil<Dim>& st, const Field<Dim>& f) {
     }
     return monotone_cubic_1d(r[0], r[1], r[2], r[3], st.t[2]);
   }
+}
+
+template <int Dim>
+inline double interpolate(const CubicStencil<Dim>& st, const Field<Dim>& f) {
+  return interpolate(st, f.data.data());
 }
 
 template <int Dim>
