@@ -5,9 +5,11 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "core/rng.h"
+#include "euler/grid/cubic4.h"
 #include "euler/grid/mac_grid.h"
 
 namespace lumiflow::euler {
@@ -107,6 +109,12 @@ TEST(Interpolation, BranchFreeCubicEqualsTheBranchyClamp) {
 // at positions inside, on and beyond the lattice, including NaN, and on rows that lie on the
 // lattice along y, z or both (where it leaves those axes out; the data has no zeros, so no
 // sign of zero can differ).
+// Four positions as one register per axis.
+template <int Dim>
+void lanes_of(const RVec<Dim> (&x)[4], Double4 (&out)[Dim]) {
+  for (int a = 0; a < Dim; ++a) out[a] = Double4{x[0][a], x[1][a], x[2][a], x[3][a]};
+}
+
 // The four-lane sample_linear4 (linear4.h) gives sample_linear's bits in every lane, in 2D
 // and 3D, on staggered layouts, at positions inside, on and beyond the lattice and at NaN.
 template <int Dim>
@@ -123,13 +131,13 @@ void check_sample_linear4() {
     const double h = 0.3, inv_h = 1.0 / h;
     for (int trial = 0; trial < 500; ++trial) {
       RVec<Dim> x[4];
-      Double4 x4[Dim];
       for (int k = 0; k < 4; ++k)
         for (int a = 0; a < Dim; ++a) {
           const double u = rng.uniform();
           x[k][a] = u < 0.05 ? std::nan("") : u < 0.15 ? std::round(u * 40.0) * 0.5 * h : (1.3 * u - 0.15) * n[a] * h;
-          x4[a][k] = x[k][a];
         }
+      Double4 x4[Dim];
+      lanes_of(x, x4);
       const Double4 v = sample_linear4<Dim>(f, f.data.data(), x4, inv_h);
       for (int k = 0; k < 4; ++k)
         ASSERT_EQ(std::bit_cast<std::uint64_t>(v[k]), std::bit_cast<std::uint64_t>(sample_linear(f, x[k], inv_h)))
@@ -140,6 +148,46 @@ void check_sample_linear4() {
 
 TEST(Interpolation, FourLaneLinearEqualsSampleLinear2D) { check_sample_linear4<2>(); }
 TEST(Interpolation, FourLaneLinearEqualsSampleLinear3D) { check_sample_linear4<3>(); }
+
+// The four-lane monotone cubic (cubic4.h) gives sample_cubic's bits in every lane, on data
+// with repeated values, both zeros and infinities, at positions inside, at the edges of and
+// beyond the lattice. Where the data holds NaN a lane only has to give a NaN too (which
+// operand's payload survives may differ; the solver stops at any non-finite value).
+template <int Dim>
+void check_sample_cubic4() {
+  Rng rng(13, {static_cast<std::uint64_t>(Dim)});
+  IVec<Dim> n(6);
+  n[0] = 9;
+  Field<Dim> f(n, RVec<Dim>(0.5));
+  const double specials[] = {0.0, -0.0, 1.0, 1.0, 2.5, -1.0, std::numeric_limits<double>::infinity(), std::nan("")};
+  int nan_lanes = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int kind = trial % 4;  // 0: smooth-ish random, 1: sparse (smoke-like), 2: specials, 3: no NaN specials
+    for (double& v : f.data) {
+      const double u = rng.uniform();
+      v = kind == 0 ? u - 0.3 : kind == 1 ? (u < 0.7 ? 0.0 : u) : specials[std::min(kind == 2 ? 7 : 6, static_cast<int>(8 * u))];
+    }
+    RVec<Dim> x[4];
+    for (int k = 0; k < 4; ++k)
+      for (int a = 0; a < Dim; ++a) x[k][a] = (1.3 * rng.uniform() - 0.15) * n[a];  // h = 1
+    Double4 x4[Dim];
+    lanes_of(x, x4);
+    const Double4 v = interpolate4(CubicStencil4<Dim>(f, x4, 1.0), f.data.data());
+    for (int k = 0; k < 4; ++k) {
+      const double ref = sample_cubic(f, x[k], 1.0);
+      if (std::isnan(ref)) {
+        ASSERT_TRUE(std::isnan(v[k])) << "trial " << trial << " lane " << k;
+        ++nan_lanes;
+      } else {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(v[k]), std::bit_cast<std::uint64_t>(ref)) << "trial " << trial << " lane " << k;
+      }
+    }
+  }
+  EXPECT_GT(nan_lanes, 10);
+}
+
+TEST(Interpolation, FourLaneCubicEqualsSampleCubic2D) { check_sample_cubic4<2>(); }
+TEST(Interpolation, FourLaneCubicEqualsSampleCubic3D) { check_sample_cubic4<3>(); }
 
 TEST(Interpolation, RowSamplerEqualsSampleLinear) {
   const double h = 0.5, inv_h = 1.0 / h;

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/param_reader.h"
+#include "euler/grid/cubic4.h"
 #include "euler/grid/mac_grid.h"
 
 namespace lumiflow::euler {
@@ -109,8 +110,8 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
         if (a != own_axis) row_velocity[a] = RowLinearSampler<Dim>(vel.vel[a], x_row, inv_h);
     const RVec<Dim> domain = vel.domain_size();
     int i = 0;
-    if (backtrace == Backtrace::Euler && interp == Interpolation::Linear) {
-      // Four samples at a time (linear4.h): the same operations lane by lane, same bits.
+    if (backtrace == Backtrace::Euler) {
+      // Four samples at a time (linear4.h, cubic4.h): the same operations lane by lane.
       const double* own_data = own_axis >= 0 ? vel.vel[own_axis].data.data() : nullptr;
       const Double4 zero = splat4(0.0), lanes = Double4{0.0, 1.0, 2.0, 3.0};
       for (; i + 4 <= nx; i += 4, id += 4) {
@@ -122,7 +123,12 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
           const Double4 v = x[a] - splat4(dt) * u, size = splat4(domain[a]);
           from[a] = v < zero ? zero : (size < v ? size : v);  // std::clamp(v, 0, size)
         }
-        for (int k = 0; k < count; ++k) store4(out[k] + id, sample_linear4(layout, in[k], from, inv_h));
+        if (interp == Interpolation::Linear) {
+          for (int k = 0; k < count; ++k) store4(out[k] + id, sample_linear4(layout, in[k], from, inv_h));
+        } else {
+          const CubicStencil4<Dim> st(layout, from, inv_h);
+          for (int k = 0; k < count; ++k) store4(out[k] + id, interpolate4(st, in[k]));
+        }
       }
     }
     for (; i < nx; ++i, ++id) {

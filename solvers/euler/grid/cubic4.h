@@ -1,0 +1,84 @@
+// The framework's tensor-product monotone cubic (interpolation.h) at four positions at once,
+// in four double lanes, for the Euler back-trace of the smoke's density and temperature.
+//
+// As in linear4.h the arithmetic runs in the lanes and the 4^Dim samples of each lane's
+// stencil are loaded one by one. Each lane performs the operations of CubicStencil and of the
+// scalar interpolate() in the same order (rows along x, then y, then z), with the tangent clamp
+// written as the comparisons std::max and std::min make and no fused multiply-add: the result
+// is the scalar one bit for bit, signed zeros and infinities included. A NaN stays a NaN,
+// though its payload (which operand's NaN survives) may differ; the smoke solver stops at any
+// non-finite value.
+#pragma once
+#include <limits>
+
+#include "euler/grid/linear4.h"
+
+namespace lumiflow::euler {
+
+// monotone_cubic_1d lane by lane.
+[[gnu::always_inline]] inline Double4 monotone_cubic4(Double4 q1, Double4 q2, Double4 q3, Double4 q4, Double4 t) {
+  const Double4 zero = splat4(0.0), inf = splat4(std::numeric_limits<double>::infinity());
+  const Double4 dq = q3 - q2;
+  const Double4 lo = dq < zero ? -inf : zero, hi = dq > zero ? inf : zero;
+  // std::max(x, lo) is (x < lo ? lo : x); std::min(y, hi) is (hi < y ? hi : y).
+  auto clamp = [&](Double4 x) {
+    const Double4 y = x < lo ? lo : x;
+    return hi < y ? hi : y;
+  };
+  const Double4 d1 = clamp(splat4(0.5) * (q3 - q1));
+  const Double4 d2 = clamp(splat4(0.5) * (q4 - q2));
+  const Double4 a3 = d1 + d2 - splat4(2.0) * dq;
+  const Double4 a2 = splat4(3.0) * dq - splat4(2.0) * d1 - d2;
+  return ((a3 * t + a2) * t + d1) * t + q2;
+}
+
+// CubicStencil at four positions: per axis the four clamped sample offsets and the fraction.
+template <int Dim>
+struct CubicStencil4 {
+  Long4 off[Dim][4];
+  Double4 t[Dim];
+  CubicStencil4(const Field<Dim>& f, const Double4 (&x)[Dim], double inv_h) {
+    std::ptrdiff_t s = 1;
+    for (int a = 0; a < Dim; ++a) {
+      const int n = f.size[a];
+      Long4 b;
+      lattice_coordinate4(x[a], inv_h, f.offset[a], static_cast<double>(n - 1), n - 2 > 0 ? n - 2 : 0, b, t[a]);
+      const Long4 zero = Long4{0, 0, 0, 0}, top = zero + (n - 1);
+      for (int k = 0; k < 4; ++k) {
+        const Long4 i = b + (k - 1);
+        const Long4 clamped = i < zero ? zero : (top < i ? top : i);  // std::clamp(i, 0, n − 1)
+        off[a][k] = clamped * s;
+      }
+      s *= n;
+    }
+  }
+};
+
+// interpolate(CubicStencil, data) in every lane.
+template <int Dim>
+[[gnu::always_inline]] inline Double4 interpolate4(const CubicStencil4<Dim>& st, const double* d) {
+  // The x-cubic of the row whose other offsets sum to `o` (per lane).
+  auto row = [&](const Long4& o) {
+    Double4 q[4];
+    for (int j = 0; j < 4; ++j) {
+      const Long4 at = o + st.off[0][j];
+      q[j] = Double4{d[at[0]], d[at[1]], d[at[2]], d[at[3]]};
+    }
+    return monotone_cubic4(q[0], q[1], q[2], q[3], st.t[0]);
+  };
+  if constexpr (Dim == 2) {
+    Double4 q[4];
+    for (int k = 0; k < 4; ++k) q[k] = row(st.off[1][k]);
+    return monotone_cubic4(q[0], q[1], q[2], q[3], st.t[1]);
+  } else {
+    Double4 r[4];
+    for (int m = 0; m < 4; ++m) {
+      Double4 q[4];
+      for (int k = 0; k < 4; ++k) q[k] = row(st.off[1][k] + st.off[2][m]);
+      r[m] = monotone_cubic4(q[0], q[1], q[2], q[3], st.t[1]);
+    }
+    return monotone_cubic4(r[0], r[1], r[2], r[3], st.t[2]);
+  }
+}
+
+}  // namespace lumiflow::euler
