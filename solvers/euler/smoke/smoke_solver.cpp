@@ -158,10 +158,21 @@ SampleBox<Dim> SmokeSolver<Dim>::smoke_box() const {
   const Field<Dim>& d = grid_.density;
   SampleBox<Dim> box{grid_.n, IVec<Dim>(-1)};
   const bool temp = p_.beta != 0;
-  for (std::ptrdiff_t id = 0; id < d.count(); ++id) {
-    if (d.data[id] == 0 && (!temp || grid_.temperature.data[id] == p_.ambient_temperature)) continue;
-    const IVec<Dim> c = d.coord(id);
+  const int nx = grid_.n[0];
+  for (std::ptrdiff_t r = 0; r < grid_.row_count(); ++r) {  // row by row: the first and last smoke cell
+    const double* rho = d.data.data() + r * nx;
+    const double* T = grid_.temperature.data.data() + r * nx;
+    auto smoke = [&](int i) { return rho[i] != 0 || (temp && T[i] != p_.ambient_temperature); };
+    int first = 0;
+    while (first < nx && !smoke(first)) ++first;
+    if (first == nx) continue;
+    int last = nx - 1;
+    while (!smoke(last)) --last;
+    IVec<Dim> c = grid_.row_start(r);
+    c[0] = first;
     box.lo = min(box.lo, c);
+    box.hi = max(box.hi, c);
+    c[0] = last;
     box.hi = max(box.hi, c);
   }
   if (box.hi[0] < 0) return {IVec<Dim>(0), IVec<Dim>(0)};
