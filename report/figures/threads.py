@@ -28,5 +28,6 @@ def build(ctx):
         ax.set_xticklabels(steps["scene"], rotation=15, fontsize=8)
         ax.set_ylabel("step time, 1 thread / 2 threads")
         ctx.figure(fig, "Speed-up of a whole step from 1 to 2 OpenMP threads per scene (timings on this 2-core machine; "
-                        "loops over fewer than 65536 cells run on one thread by design).")
+                        "loops over fewer than 8,192 cells run on one thread, and so does the whole step of a 2D grid "
+                        "up to 128², where two threads measured 0.8-0.96x: SmokeParams::serial_cells).")
     ctx.table(df, "Time per step and phase with 1 and 2 threads, and whether the two runs gave identical bits (1 = yes).")

@@ -191,6 +191,24 @@ TEST(Smoke, SameBitsForOneAndTwoThreads) {
   }
 }
 
+// The seed's 2D grid, its step forced onto 2 threads (serial_cells = 0; by default a 2D grid
+// up to 128² steps on one thread): the same bits as one thread.
+TEST(Smoke, SameBitsForOneAndTwoThreads2D) {
+  const Scene<2> sc = seed_scene<2>({100, 100});
+  SmokeParams p;
+  p.serial_cells = 0;
+  std::vector<double> d[2], v[2];
+  for (int t = 0; t < 2; ++t) {
+    ThreadScope scope(t + 1);
+    SmokeSolver<2> s(sc, p);
+    for (int k = 0; k < 5; ++k) s.step();
+    d[t] = s.grid().density.data;
+    v[t] = s.grid().vel[1].data;
+  }
+  EXPECT_EQ(d[0], d[1]);
+  EXPECT_EQ(v[0], v[1]);
+}
+
 TEST(Smoke, BlowUpNamesStepAndPhase) {
   SmokeParams p;
   p.max_speed = 0.5;  // the buoyancy of the seed scene exceeds this at once

@@ -1,10 +1,11 @@
 // Loops over grid data through core/parallel.h, run on one thread when the work is small:
 // an OpenMP fork/join costs microseconds (milliseconds when the cores are oversubscribed),
 // more than a coarse multigrid level needs. The threshold was measured on the idle 2-core
-// machine (bench/euler): at 8192 cells, 2 threads speed up the seed's 100² step 1.2×, 128²
-// 1.3×, 256² 1.6× and the seed's 12×36×36 step 1.7×; at 65536 the seed grids got no
-// speed-up at all. Both paths give the same bits: loop bodies write disjoint slots, and
-// blocked_sum associates exactly as deterministic_sum does (fixed blocks summed in order).
+// machine (bench/euler): at 8192 cells the seed's 12×36×36 step runs 1.26× faster on 2 threads
+// and 256² 1.33×; at 32768 they lost most of that (1.02×, 1.24×). Smaller 2D grids step on one
+// thread altogether (SmokeParams::serial_cells). Both paths give the same bits: loop bodies
+// write disjoint slots, and blocked_sum associates exactly as deterministic_sum does (fixed
+// blocks summed in order).
 #pragma once
 #include <algorithm>
 #include <cmath>

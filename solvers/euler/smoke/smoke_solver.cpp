@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "core/blowup.h"
@@ -14,6 +15,8 @@ void SmokeParams::read(ParamReader& r) {
   r.check("dt", dt > 0 && std::isfinite(dt), "a positive, finite time step");
   r.check("air_density", air_density > 0, "a positive density");
   r.check("max_speed", max_speed > 0, "a positive speed");
+  r.get("serial_cells", serial_cells);
+  r.check("serial_cells", serial_cells >= -1, "a cell count, or -1 for the default");
   r.get_enum("scalar_interpolation", scalar_interpolation,
              {{"monotone_cubic", Interpolation::MonotoneCubic}, {"linear", Interpolation::Linear}});
   if (r.has("advection")) {
@@ -223,6 +226,11 @@ void SmokeSolver<Dim>::advect_scalars() {
 template <int Dim>
 StepStats SmokeSolver<Dim>::step() {
   using clock = std::chrono::steady_clock;
+  // Small grids step on one thread (SmokeParams::serial_cells): their loops are too short for
+  // a fork/join to pay. The bits are the same with any thread count.
+  const long long serial = p_.serial_cells >= 0 ? p_.serial_cells : (Dim == 2 ? 16384 : 0);
+  std::optional<ThreadScope> one_thread;
+  if (grid_.cell_count() <= serial && max_threads() > 1) one_thread.emplace(1);
   StepStats st;
   st.step = step_;
   auto timed = [&](int phase, auto&& f) {

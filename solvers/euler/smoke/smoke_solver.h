@@ -22,6 +22,13 @@
 //                                box grown by the CFL distance + the stencil (exact: outside it
 //                                every departure stencil reads ambient values)
 //   max_speed             1e4    a face speed above this (or NaN) is a blow-up
+//   serial_cells          −1     grids with at most this many cells step on one thread whatever
+//                                the thread count (same bits either way); −1: 16384 in 2D
+//                                (up to 128²), 0 in 3D. Measured on the 2-core machine: a 2D
+//                                step of 100² took 0.8× and of 128² 0.96× the one-thread time
+//                                with 2 threads (some 170 fork/joins of microseconds' work,
+//                                the multigrid's deep 2D hierarchy), 256² 1.33×; the 3D seed
+//                                grid (15,552 cells) 1.26×
 //   projection            the ProjectionParams keys: solver ("mgpcg"), tolerance (1e-6),
 //                         max_iterations, omega, smoothing, compatible_rhs (true)
 //   skips                 {"buoyancy": true, "temperature": true, "solids": true}: skip the
@@ -59,6 +66,7 @@ struct SmokeParams {
   Interpolation scalar_interpolation = Interpolation::MonotoneCubic;
   bool restrict_scalars = true;
   double max_speed = 1e4;
+  long long serial_cells = -1;
   ProjectionParams projection;
   SkipParams skips;
 
