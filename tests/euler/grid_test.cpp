@@ -160,7 +160,7 @@ void check_sample_cubic4() {
   n[0] = 9;
   Field<Dim> f(n, RVec<Dim>(0.5));
   const double specials[] = {0.0, -0.0, 1.0, 1.0, 2.5, -1.0, std::numeric_limits<double>::infinity(), std::nan("")};
-  int nan_lanes = 0;
+  int nan_lanes = 0, runs = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     const int kind = trial % 4;  // 0: smooth-ish random, 1: sparse (smoke-like), 2: specials, 3: no NaN specials
     for (double& v : f.data) {
@@ -172,7 +172,9 @@ void check_sample_cubic4() {
       for (int a = 0; a < Dim; ++a) x[k][a] = (1.3 * rng.uniform() - 0.15) * n[a];  // h = 1
     Double4 x4[Dim];
     lanes_of(x, x4);
-    const Double4 v = interpolate4(CubicStencil4<Dim>(f, x4, 1.0), f.data.data());
+    const CubicStencil4<Dim> st(f, x4, 1.0);
+    runs += st.x_runs;  // all four lanes away from the x edges: rows loaded as runs
+    const Double4 v = interpolate4(st, f.data.data());
     for (int k = 0; k < 4; ++k) {
       const double ref = sample_cubic(f, x[k], 1.0);
       if (std::isnan(ref)) {
@@ -184,6 +186,8 @@ void check_sample_cubic4() {
     }
   }
   EXPECT_GT(nan_lanes, 10);
+  EXPECT_GT(runs, 100);
+  EXPECT_LT(runs, 1900);  // and the one-by-one path at the edges
 }
 
 TEST(Interpolation, FourLaneCubicEqualsSampleCubic2D) { check_sample_cubic4<2>(); }

@@ -1,8 +1,9 @@
 // The framework's tensor-product monotone cubic (interpolation.h) at four positions at once,
 // in four double lanes, for the Euler back-trace of the smoke's density and temperature.
 //
-// As in linear4.h the arithmetic runs in the lanes and the 4^Dim samples of each lane's
-// stencil are loaded one by one. Each lane performs the operations of CubicStencil and of the
+// As in linear4.h the arithmetic runs in the lanes; each stencil row of a lane (four
+// consecutive samples away from the x edges) is one load, and four lanes' rows are transposed
+// into one register per row position; at an x edge the samples are loaded one by one. Each lane performs the operations of CubicStencil and of the
 // scalar interpolate() in the same order (rows along x, then y, then z), with the tangent clamp
 // written as the comparisons std::max and std::min make and no fused multiply-add: the result
 // is the scalar one bit for bit, signed zeros and infinities included. A NaN stays a NaN,
@@ -32,11 +33,26 @@ namespace lumiflow::euler {
   return ((a3 * t + a2) * t + d1) * t + q2;
 }
 
+// out[j][k] = in[k][j]: four runs of four samples into one register per run position.
+[[gnu::always_inline]] inline void transpose4(const Double4 (&in)[4], Double4 (&out)[4]) {
+  const Double4 lo01 = __builtin_shuffle(in[0], in[1], Long4{0, 4, 2, 6});
+  const Double4 hi01 = __builtin_shuffle(in[0], in[1], Long4{1, 5, 3, 7});
+  const Double4 lo23 = __builtin_shuffle(in[2], in[3], Long4{0, 4, 2, 6});
+  const Double4 hi23 = __builtin_shuffle(in[2], in[3], Long4{1, 5, 3, 7});
+  out[0] = __builtin_shuffle(lo01, lo23, Long4{0, 1, 4, 5});
+  out[1] = __builtin_shuffle(hi01, hi23, Long4{0, 1, 4, 5});
+  out[2] = __builtin_shuffle(lo01, lo23, Long4{2, 3, 6, 7});
+  out[3] = __builtin_shuffle(hi01, hi23, Long4{2, 3, 6, 7});
+}
+
 // CubicStencil at four positions: per axis the four clamped sample offsets and the fraction.
+// x_runs: in every lane the x offsets are four consecutive samples (no clamp at an x edge), so
+// each stencil row of a lane is one load of four values.
 template <int Dim>
 struct CubicStencil4 {
   Long4 off[Dim][4];
   Double4 t[Dim];
+  bool x_runs = false;
   CubicStencil4(const Field<Dim>& f, const Double4 (&x)[Dim], double inv_h) {
     std::ptrdiff_t s = 1;
     for (int a = 0; a < Dim; ++a) {
@@ -51,6 +67,8 @@ struct CubicStencil4 {
       }
       s *= n;
     }
+    const Long4 span = off[0][3] - off[0][0];
+    x_runs = span[0] == 3 && span[1] == 3 && span[2] == 3 && span[3] == 3;
   }
 };
 
@@ -60,9 +78,15 @@ template <int Dim>
   // The x-cubic of the row whose other offsets sum to `o` (per lane).
   auto row = [&](const Long4& o) {
     Double4 q[4];
-    for (int j = 0; j < 4; ++j) {
-      const Long4 at = o + st.off[0][j];
-      q[j] = Double4{d[at[0]], d[at[1]], d[at[2]], d[at[3]]};
+    const Long4 first = o + st.off[0][0];
+    if (st.x_runs) {  // one load per lane, transposed: q[j][lane] = d[first[lane] + j]
+      const Double4 runs[4] = {load4(d + first[0]), load4(d + first[1]), load4(d + first[2]), load4(d + first[3])};
+      transpose4(runs, q);
+    } else {
+      for (int j = 0; j < 4; ++j) {
+        const Long4 at = o + st.off[0][j];
+        q[j] = Double4{d[at[0]], d[at[1]], d[at[2]], d[at[3]]};
+      }
     }
     return monotone_cubic4(q[0], q[1], q[2], q[3], st.t[0]);
   };
