@@ -15,9 +15,10 @@ using namespace lumiflow;
 using namespace lumiflow::euler;
 
 template <int Dim>
-void step_benchmark(benchmark::State& state, IVec<Dim> n) {
+void step_benchmark(benchmark::State& state, IVec<Dim> n, long long serial_cells = -1) {
   ThreadScope threads(static_cast<int>(state.range(0)));
   SmokeParams p;  // mgpcg to 1e-6, seed parameters
+  p.serial_cells = serial_cells;
   SmokeSolver<Dim> s(seed_scene<Dim>(n), p);
   for (int k = 0; k < 30; ++k) s.step();  // a developed plume
   const auto before = s.phase_seconds();
@@ -40,6 +41,14 @@ void BM_Step2D(benchmark::State& state) {
   step_benchmark<2>(state, IVec<2>{n, n});
 }
 BENCHMARK(BM_Step2D)->ArgsProduct({{1, 2}, {100, 128, 256}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
+
+// The small 2D grids with their loops forced parallel (serial_cells = 0), which is what the
+// default serial_cells of 2D avoids: compare with BM_Step2D/threads:1.
+void BM_Step2DForcedParallel(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(1));
+  step_benchmark<2>(state, IVec<2>{n, n}, 0);
+}
+BENCHMARK(BM_Step2DForcedParallel)->ArgsProduct({{2}, {100, 128}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
 
 void BM_Step3D(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));

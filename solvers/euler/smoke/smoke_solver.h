@@ -24,11 +24,12 @@
 //   max_speed             1e4    a face speed above this (or NaN) is a blow-up
 //   serial_cells          −1     grids with at most this many cells step on one thread whatever
 //                                the thread count (same bits either way); −1: 16384 in 2D
-//                                (up to 128²), 0 in 3D. Measured on the 2-core machine: a 2D
-//                                step of 100² took 0.8× and of 128² 0.96× the one-thread time
+//                                (up to 128²), 0 in 3D. Measured on the 2-core machine
+//                                (BM_Step2DForcedParallel against BM_Step2D): a 2D step of
+//                                100² took 0.8× and of 128² 0.96–1.0× the one-thread time
 //                                with 2 threads (some 170 fork/joins of microseconds' work,
-//                                the multigrid's deep 2D hierarchy), 256² 1.33×; the 3D seed
-//                                grid (15,552 cells) 1.26×
+//                                the multigrid's deep 2D hierarchy), 256² 1.3×; the 3D seed
+//                                grid (15,552 cells) 1.24×
 //   projection            the ProjectionParams keys: solver ("mgpcg"), tolerance (1e-6),
 //                         max_iterations, omega, smoothing, compatible_rhs (true)
 //   skips                 {"buoyancy": true, "temperature": true, "solids": true}: skip the
