@@ -161,29 +161,24 @@ class RowLinearSampler {
     const std::ptrdiff_t sx = proto_.step[0];
     if constexpr (Dim == 2) {
       if (on_lattice_ == 2u) return lerp_x4(d, 0, sx, t0);
-      const Double4 a0 = lerp_x4(d, 0, sx, t0), a1 = lerp_x4(d, proto_.step[1], sx, t0);
-      return a0 + splat4(proto_.t[1]) * (a1 - a0);
     } else {
-      const std::ptrdiff_t sy = proto_.step[1], sz = proto_.step[2];
-      const Double4 t1 = splat4(proto_.t[1]), t2 = splat4(proto_.t[2]);
       switch (on_lattice_) {
         case 6u: return lerp_x4(d, 0, sx, t0);
         case 4u: {
-          const Double4 a00 = lerp_x4(d, 0, sx, t0), a10 = lerp_x4(d, sy, sx, t0);
-          return a00 + t1 * (a10 - a00);
+          const Double4 a00 = lerp_x4(d, 0, sx, t0), a10 = lerp_x4(d, proto_.step[1], sx, t0);
+          return a00 + splat4(proto_.t[1]) * (a10 - a00);
         }
         case 2u: {
-          const Double4 a00 = lerp_x4(d, 0, sx, t0), a01 = lerp_x4(d, sz, sx, t0);
-          return a00 + t2 * (a01 - a00);
+          const Double4 a00 = lerp_x4(d, 0, sx, t0), a01 = lerp_x4(d, proto_.step[2], sx, t0);
+          return a00 + splat4(proto_.t[2]) * (a01 - a00);
         }
-        default: {
-          const Double4 a00 = lerp_x4(d, 0, sx, t0), a10 = lerp_x4(d, sy, sx, t0);
-          const Double4 a01 = lerp_x4(d, sz, sx, t0), a11 = lerp_x4(d, sy + sz, sx, t0);
-          const Double4 b0 = a00 + t1 * (a10 - a00), b1 = a01 + t1 * (a11 - a01);
-          return b0 + t2 * (b1 - b0);
-        }
+        default: break;
       }
     }
+    Double4 t[Dim];
+    t[0] = t0;
+    for (int a = 1; a < Dim; ++a) t[a] = splat4(proto_.t[a]);
+    return lerp_corners4<Dim>(d, proto_.step, t);
   }
 
  private:

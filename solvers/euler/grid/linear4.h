@@ -52,6 +52,25 @@ using Long4 = long long __attribute__((vector_size(32)));
   return v0 + t0 * (gather4(p, at + sx) - v0);
 }
 
+// interpolate(LinearStencil, data) per lane: p[lane] is the lane's lower corner, step the
+// index steps and t the fractions (shared by the lanes on axes ≥ 1 where the caller splats).
+template <int Dim>
+[[gnu::always_inline]] inline Double4 lerp_corners4(const double* const p[4], const std::ptrdiff_t (&step)[Dim],
+                                                    const Double4 (&t)[Dim]) {
+  if constexpr (Dim == 2) {
+    const Double4 a0 = lerp_x4(p, 0, step[0], t[0]);
+    const Double4 a1 = lerp_x4(p, step[1], step[0], t[0]);
+    return a0 + t[1] * (a1 - a0);
+  } else {
+    static_assert(Dim == 3, "2D and 3D grids");
+    const std::ptrdiff_t sx = step[0], sy = step[1], sz = step[2];
+    const Double4 a00 = lerp_x4(p, 0, sx, t[0]), a10 = lerp_x4(p, sy, sx, t[0]);
+    const Double4 a01 = lerp_x4(p, sz, sx, t[0]), a11 = lerp_x4(p, sy + sz, sx, t[0]);
+    const Double4 b0 = a00 + t[1] * (a10 - a00), b1 = a01 + t[1] * (a11 - a01);
+    return b0 + t[2] * (b1 - b0);
+  }
+}
+
 // sample_linear(f, x, inv_h) at the four positions (x[0][lane], x[1][lane], …).
 template <int Dim>
 [[gnu::always_inline]] inline Double4 sample_linear4(const Field<Dim>& f, const double* data, const Double4 (&x)[Dim],
@@ -70,18 +89,7 @@ template <int Dim>
   }
   const double* p[4];
   for (int k = 0; k < 4; ++k) p[k] = data + index[k];
-  if constexpr (Dim == 2) {
-    const Double4 a0 = lerp_x4(p, 0, step[0], t[0]);
-    const Double4 a1 = lerp_x4(p, step[1], step[0], t[0]);
-    return a0 + t[1] * (a1 - a0);
-  } else {
-    static_assert(Dim == 3, "2D and 3D grids");
-    const std::ptrdiff_t sx = step[0], sy = step[1], sz = step[2];
-    const Double4 a00 = lerp_x4(p, 0, sx, t[0]), a10 = lerp_x4(p, sy, sx, t[0]);
-    const Double4 a01 = lerp_x4(p, sz, sx, t[0]), a11 = lerp_x4(p, sy + sz, sx, t[0]);
-    const Double4 b0 = a00 + t[1] * (a10 - a00), b1 = a01 + t[1] * (a11 - a01);
-    return b0 + t[2] * (b1 - b0);
-  }
+  return lerp_corners4<Dim>(p, step, t);
 }
 
 }  // namespace lumiflow::euler

@@ -221,6 +221,28 @@ static inline void scatter_weighted(double* out, const CellWeights<Dim>& cw, dou
   }
 }
 
+// r = b − A x at fine cell c: the expression of PoissonLevel::residual, so the same bits.
+template <class Stencil>
+static inline double residual_at(const Stencil& st, const double* bp, const double* xp, std::ptrdiff_t c) {
+  return bp[c] - (st.diag(c) * xp[c] - st.sum(xp, c));
+}
+
+// On a separable row whose x axis is halved: f(i, weights) for the cells with an equation
+// that are not interior (their ¼ neighbours are not all used), in x order.
+template <int Dim, class Fn>
+static inline void for_edge_cells(const PoissonLevel<Dim>& F, const typename Multigrid<Dim>::Transfer& t,
+                                  const RowContext<Dim>& row, Fn&& f) {
+  const std::uint8_t* interior = t.interior.data() + row.base;
+  CellWeights<Dim> cw;
+  for (int i = 0; i < F.n[0]; ++i) {
+    const std::ptrdiff_t c = row.base + i;
+    if (interior[i] || !F.active[static_cast<std::size_t>(c)]) continue;
+    fill_cell_weights<Dim>(row, t.own[0][static_cast<std::size_t>(i)] + 1, t.other[0][static_cast<std::size_t>(i)] + 1,
+                           t.allowed[static_cast<std::size_t>(c)], cw);
+    f(i, cw);
+  }
+}
+
 // restrict_with's work on one separable fine row whose x axis is halved, in three passes with
 // no per-cell dispatch:
 //  1. the residuals of the interior cells into V (V[i + 1] for fine cell i; 0 for every other
@@ -241,18 +263,12 @@ static void restrict_row_halved(const PoissonLevel<Dim>& F, const PoissonLevel<D
   double V[2 * RowContext<Dim>::kMaxCoarseRow + 4];
   V[0] = V[nx + 1] = V[nx + 2] = 0.0;
   for (int i = 0; i < nx; ++i) {
-    const std::ptrdiff_t c = base + i;
-    const double r = bp[c] - (st.diag(c) * xp[c] - st.sum(xp, c));
+    const double r = residual_at(st, bp, xp, base + i);  // formed on every cell, then selected
     V[i + 1] = interior[i] ? r : 0.0;
   }
-  CellWeights<Dim> cw;
-  for (int i = 0; i < nx; ++i) {
-    const std::ptrdiff_t c = base + i;
-    if (interior[i] || !F.active[static_cast<std::size_t>(c)]) continue;
-    fill_cell_weights<Dim>(row, t.own[0][static_cast<std::size_t>(i)] + 1, t.other[0][static_cast<std::size_t>(i)] + 1,
-                           t.allowed[static_cast<std::size_t>(c)], cw);
-    scatter_weighted<Dim>(out, cw, bp[c] - (st.diag(c) * xp[c] - st.sum(xp, c)));
-  }
+  for_edge_cells<Dim>(F, t, row, [&](int i, const CellWeights<Dim>& cw) {
+    scatter_weighted<Dim>(out, cw, residual_at(st, bp, xp, base + i));
+  });
   double T[RowContext<Dim>::kMaxCoarseRow];
   const int ncx = C.n[0];
   T[0] = T[ncx + 1] = 0.0;
@@ -304,12 +320,13 @@ void Multigrid<Dim>::restrict_with(int l, const Stencil& st, const std::vector<d
           // 2^Dim weighted values directly.
           double T[RowContext<Dim>::kMaxCoarseRow];
           if (row.separable) std::fill(T, T + C.np[0], 0.0);
-          auto residual_at = [&](std::ptrdiff_t fid) { return fb[fid] - (st.diag(fid) * xp[fid] - st.sum(xp, fid)); };
           for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, std::ptrdiff_t own, std::ptrdiff_t other) {
-            const double v = residual_at(fid);
+            const double v = residual_at(st, fb.data(), xp, fid);
             T[own] += 0.75 * v;
             T[other] += 0.25 * v;
-          }, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) { scatter_weighted<Dim>(out, cw, residual_at(fid)); });
+          }, [&](std::ptrdiff_t fid, const CellWeights<Dim>& cw) {
+            scatter_weighted<Dim>(out, cw, residual_at(st, fb.data(), xp, fid));
+          });
           if (row.separable)
             for (int corner = 0; corner < (1 << (Dim - 1)); ++corner) {
               double* o = out + row.corner_off[corner];
@@ -355,14 +372,7 @@ void Multigrid<Dim>::prolong_add(int l, const std::vector<double>& cx, std::vect
         const double add = 0.75 * R[I + 1] + 0.25 * R[(i & 1) ? I + 2 : I];
         x[i] = interior[i] ? x[i] + add : x[i];
       }
-      CellWeights<Dim> cw;
-      for (int i = 0; i < F.n[0]; ++i) {
-        const std::ptrdiff_t c = row.base + i;
-        if (interior[i] || !F.active[static_cast<std::size_t>(c)]) continue;
-        fill_cell_weights<Dim>(row, t.own[0][static_cast<std::size_t>(i)] + 1,
-                               t.other[0][static_cast<std::size_t>(i)] + 1, t.allowed[static_cast<std::size_t>(c)], cw);
-        x[i] += gather_weighted<Dim>(in, cw);
-      }
+      for_edge_cells<Dim>(F, t, row, [&](int i, const CellWeights<Dim>& cw) { x[i] += gather_weighted<Dim>(in, cw); });
       return;
     }
     for_row_weights<Dim>(F, t, row, [&](std::ptrdiff_t fid, std::ptrdiff_t own, std::ptrdiff_t other) {

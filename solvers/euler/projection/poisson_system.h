@@ -158,10 +158,11 @@ struct PoissonLevel {
 
   // The unit-link stencil: the same sum without weights, and the inverse diagonal (1/k for
   // k ≤ 2·Dim links) from one byte per cell through a table holding exactly the values
-  // finalize() computed: a Gauss–Seidel half sweep (a strided loop that does not vectorise)
-  // then reads x, b and a byte per cell instead of x, b and a double. The diagonal itself
-  // comes from its array: the loops that use it (A x, residuals) vectorise, and a table
-  // lookup would make them gather.
+  // finalize() computed, for the scalar sweeps (over-relaxed, and the first from x = 0): they
+  // read x, b and a byte per cell instead of x, b and a double. The plain half sweep runs four
+  // cells at a time (unit_gauss_seidel_row.h) and reads inv_diag, the same values. The
+  // diagonal comes from its array: the loops that use it (A x, residuals) vectorise, and a
+  // table lookup would make them gather.
   struct UnitStencil {
     std::ptrdiff_t s[Dim];
     const std::uint8_t* k;
