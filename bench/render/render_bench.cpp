@@ -62,9 +62,29 @@ std::int64_t trace_camera_rays(const Scene& s, int res) {
   return hits;
 }
 
+// The BVH work per camera ray of a res × res image (means): node tests, leaves and primitives.
+// Deterministic, so a change to the tree or the traversal shows here apart from timing noise.
+void count_traversal(benchmark::State& st, const Scene& s, int res) {
+  if (!s.uses_bvh()) return;
+  const Camera cam(s.camera);
+  TraversalCounts sum;
+  for (int y = 0; y < res; ++y)
+    for (int x = 0; x < res; ++x) {
+      const TraversalCounts c = s.traversal_counts(cam.shoot(double(x) / res, double(y) / res), 1e-3, kInfinity);
+      sum.nodes += c.nodes;
+      sum.leaves += c.leaves;
+      sum.primitives += c.primitives;
+    }
+  const double rays = double(res) * res;
+  st.counters["nodes_visited"] = double(sum.nodes) / rays;
+  st.counters["leaves_visited"] = double(sum.leaves) / rays;
+  st.counters["primitives_tested"] = double(sum.primitives) / rays;
+}
+
 // Primary rays: closest hit of every camera ray of a 500×500 image, one thread.
 void BM_PrimaryRays(benchmark::State& st) {
   const Scene& s = scene(int(st.range(0)), Accel(st.range(1)));
+  count_traversal(st, s, 500);
   std::int64_t rays = 0, hits = 0;
   for (auto _ : st) {
     hits += trace_camera_rays(s, 500);

@@ -1,6 +1,7 @@
 // Closed-form intersection oracles and BVH = brute force.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <functional>
@@ -8,7 +9,7 @@
 #include "core/rng.h"
 #include "render/geometry/bvh.h"
 #include "render/geometry/shapes.h"
-#include "render/geometry/triangle_pair.h"
+#include "render/geometry/triangle_lanes.h"
 #include "render/scene/scene.h"
 
 namespace lumiflow::render {
@@ -106,21 +107,22 @@ TEST(Bvh, ClosestAndAnyHitsEqualBruteForce) {
   EXPECT_GT(compare_with_brute_force(scene, rng, 12), 5000);
 }
 
-// The two-lane test returns what the scalar test returns, bit for bit, hit or miss: random
-// rays at random triangles, rays parallel to them (zero determinant), and t bounds that cut
-// hits off.
-TEST(TrianglePair, EqualsTheScalarTestBitForBit) {
+// The four-lane test returns what the scalar test returns, bit for bit, hit or miss: random
+// rays at random triangles, rays parallel to them (zero determinant), t bounds that cut hits
+// off, and the last triangles, whose lanes past the end read the zero padding (no hit).
+TEST(TriangleLanes, EqualsTheScalarTestBitForBit) {
   Rng rng(21);
   std::vector<Triangle> tris;
   for (int i = 0; i < 2000; ++i) tris.push_back(random_triangle(rng, 1, 1));
   TriangleSoA soa;
   soa.assign(tris);
-  int hits = 0, parallel = 0;
-  for (int i = 0; i + 1 < static_cast<int>(tris.size()); ++i) {
+  const int n = static_cast<int>(tris.size());
+  int hits = 0, parallel = 0, padding = 0;
+  for (int i = 0; i < n; ++i) {
     for (int k = 0; k < 20; ++k) {
       Ray r{rnd(rng, -3, 3), normalize(rnd(rng, -1, 1))};
-      if (k % 2 == 1) {  // aimed at either triangle, near and across its edges
-        const Triangle& t = tris[static_cast<std::size_t>(i + k / 2 % 2)];
+      if (k % 2 == 1) {  // aimed at one of the four triangles, near and across its edges
+        const Triangle& t = tris[static_cast<std::size_t>(std::min(n - 1, i + k / 2 % 4))];
         const double u = rng.uniform(-0.1, 1.1), v = rng.uniform(-0.1, 1.1 - u);
         r.d = normalize(t.v0 + u * t.e1 + v * t.e2 - r.o);
       }
@@ -130,21 +132,27 @@ TEST(TrianglePair, EqualsTheScalarTestBitForBit) {
         ++parallel;
       }
       const double t_max = k % 3 == 0 ? rng.uniform(0.0, 4.0) : kInfinity;
-      double pair[2];
-      intersect_triangle_pair(soa, i, r, 1e-9, t_max, pair);
-      for (int l = 0; l < 2; ++l) {
+      double lanes[4];
+      intersect_triangles<Double4>(soa, i, r, 1e-9, t_max, lanes);
+      for (int l = 0; l < 4; ++l) {
+        if (i + l >= n) {  // the padding
+          EXPECT_EQ(lanes[l], -1.0);
+          ++padding;
+          continue;
+        }
         const double scalar = intersect_triangle(tris[static_cast<std::size_t>(i + l)], r, 1e-9, t_max);
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(scalar > 0.0 ? scalar : -1.0), std::bit_cast<std::uint64_t>(pair[l]))
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(scalar > 0.0 ? scalar : -1.0), std::bit_cast<std::uint64_t>(lanes[l]))
             << "triangle " << i + l << " ray " << k;
         hits += scalar > 0.0;
       }
     }
   }
-  EXPECT_GT(hits, 5000);
+  EXPECT_GT(hits, 8000);
   EXPECT_GT(parallel, 1000);
+  EXPECT_EQ(padding, 20 * 6);
 }
 
-// A triangle-only scene takes the mesh path (paired leaf tests): still the brute-force hits
+// A triangle-only scene takes the mesh path (four-lane leaf tests): still the brute-force hits
 // and occlusions.
 TEST(Bvh, MeshHitsEqualBruteForce) {
   Rng rng(17);

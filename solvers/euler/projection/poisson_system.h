@@ -258,31 +258,39 @@ struct PoissonLevel {
       });
     });
   }
-  // Removes the mean of v over each connected region (projects onto the range of A).
-  void remove_null_space(std::vector<double>& v) const {
-    remove_null_space(v, [](std::ptrdiff_t, double, double) {});
-  }
-  // The same, calling seen(c, before, after) for every cell of a fluid region.
-  template <class Seen>
-  void remove_null_space(std::vector<double>& v, Seen&& seen) const {
-    std::vector<double> sum(static_cast<std::size_t>(components), 0.0);
+  // Removes the mean of v over each connected region (projects onto the range of A) and
+  // returns the largest change |before − after| over the cells with an equation (diag > 0).
+  // The sums run in index order on one thread (their association fixes the bits); the
+  // subtraction runs in parallel blocks.
+  double remove_null_space(std::vector<double>& v) const {
+    std::vector<double> mean(static_cast<std::size_t>(components), 0.0);
     if (components == 1) {  // the usual case: the sum in a register, not through memory
       double s = 0.0;
       for (std::ptrdiff_t c = 0; c < size; ++c)
         if (component[c] >= 0) s += v[c];
-      sum[0] = s;
+      mean[0] = s;
     } else {
       for (std::ptrdiff_t c = 0; c < size; ++c)
-        if (component[c] >= 0) sum[static_cast<std::size_t>(component[c])] += v[c];
+        if (component[c] >= 0) mean[static_cast<std::size_t>(component[c])] += v[c];
     }
     for (int k = 0; k < components; ++k)
-      sum[static_cast<std::size_t>(k)] /= static_cast<double>(component_size[static_cast<std::size_t>(k)]);
-    for (std::ptrdiff_t c = 0; c < size; ++c)
-      if (component[c] >= 0) {
-        const double before = v[c];
-        v[c] -= sum[static_cast<std::size_t>(component[c])];
-        seen(c, before, v[c]);
-      }
+      mean[static_cast<std::size_t>(k)] /= static_cast<double>(component_size[static_cast<std::size_t>(k)]);
+    const std::ptrdiff_t blocks = (size + kReductionBlock - 1) / kReductionBlock;
+    std::vector<double> block_change(static_cast<std::size_t>(blocks), 0.0);
+    maybe_parallel_for(blocks, size, [&](std::ptrdiff_t blk) {
+      double m = 0.0;
+      const std::ptrdiff_t end = std::min(size, (blk + 1) * kReductionBlock);
+      for (std::ptrdiff_t c = blk * kReductionBlock; c < end; ++c)
+        if (component[c] >= 0) {
+          const double before = v[c];
+          v[c] -= mean[static_cast<std::size_t>(component[c])];
+          if (diag[c] > 0) m = std::max(m, std::abs(before - v[c]));
+        }
+      block_change[static_cast<std::size_t>(blk)] = m;
+    });
+    double change = 0.0;
+    for (double m : block_change) change = std::max(change, m);
+    return change;
   }
 };
 

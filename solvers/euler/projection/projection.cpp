@@ -40,11 +40,7 @@ ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho)
   if (params_.compatible_rhs) {
     // max |Δb / scale| = max |Δb| / |scale|: division by a positive number is monotone
     // (and exact in sign), so dividing once gives the same bits as dividing every cell.
-    double removed = 0.0;
-    A.remove_null_space(b_, [&](std::ptrdiff_t c, double before, double after) {
-      if (A.diag[c] > 0) removed = std::max(removed, std::abs(before - after));
-    });
-    s.mean_divergence = removed / std::abs(scale);
+    s.mean_divergence = A.remove_null_space(b_) / std::abs(scale);
   }
   // 2. solve A p = b from p = 0 (no warm start: every solver gets the same problem)
   std::fill(p_.begin(), p_.end(), 0.0);

@@ -42,7 +42,7 @@ struct BvhNode {
 };
 
 struct BvhBuildParams {
-  int max_leaf = 2;  // measured fastest for the wide traversal (sphere100k, 4-wide: 4 → 2 is −10 % time; with paired triangle tests, 4 is still 2–4 % slower)
+  int max_leaf = 4;  // one four-lane triangle test (triangle_lanes.h); see BM_PrimaryRays for nodes, leaves and triangles per ray
   int bins = 16;
   double traversal_cost = 1.0;  // SAH cost of a traversal step, in primitive intersections
 };

@@ -126,6 +126,25 @@ inline float float_above(double t) {
   return f >= 0.0f ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1u) : std::nextafter(f, INFINITY);
 }
 
+// What a closest-hit traversal did: node tests, leaves opened and primitives tested. The
+// counts are deterministic, so benchmarks can track the tree's quality apart from timing
+// noise. The default counter does nothing and costs nothing.
+struct TraversalCounts {
+  std::int64_t nodes = 0, leaves = 0, primitives = 0;
+};
+struct NoTraversalCount {
+  void node() const {}
+  void leaf(int) const {}
+};
+struct TraversalCounter {
+  TraversalCounts* counts;
+  void node() const { ++counts->nodes; }
+  void leaf(int primitives) const {
+    ++counts->leaves;
+    counts->primitives += primitives;
+  }
+};
+
 class WideBvh {
  public:
   // Collapses `binary` (its order() is kept: leaves index the same primitive runs).
@@ -134,9 +153,9 @@ class WideBvh {
   const std::vector<WideNode>& nodes() const { return nodes_; }
 
   // Closest hit: `hit(first, count, t_max)` intersects the primitives first..first+count−1
-  // and lowers t_max on a hit.
-  template <class F>
-  void closest(const Ray& r, double t_min, double& t_max, F&& hit) const {
+  // and lowers t_max on a hit; `count` sees every node test and leaf.
+  template <class F, class Count = NoTraversalCount>
+  void closest(const Ray& r, double t_min, double& t_max, F&& hit, Count count = {}) const {
     if (nodes_.empty()) return;
     const WideRay ray(r);
     const float tmin_f = float_below(t_min);
@@ -155,6 +174,7 @@ class WideBvh {
       while (cur.count == 0) {
         const WideNode& n = nodes_[static_cast<std::size_t>(cur.ref)];
         FloatW t_near;
+        count.node();
         unsigned mask = ray.hit(n, tmin_f, tmax_f, t_near);
         if (mask == 0) goto pop;
         const int l0 = __builtin_ctz(mask);
@@ -185,6 +205,7 @@ class WideBvh {
         cur = met[0];
       }
       // A leaf: its primitives, then the closest hit bounds what is left on the stack.
+      count.leaf(cur.count);
       hit(cur.ref, cur.count, t_max);
       tmax_f = float_above(t_max);
     pop:

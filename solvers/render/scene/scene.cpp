@@ -1,5 +1,6 @@
 #include "render/scene/scene.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <stdexcept>
@@ -86,11 +87,11 @@ void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
     parallelograms = std::move(par);
     bvh_.build(binary);  // leaves now index the reordered primitives directly
     triangles_only_ = triangles.size() == primitives.size();
-    if (triangles_only_) triangle_pairs_.assign(triangles); else triangle_pairs_.clear();
+    if (triangles_only_) triangle_lanes_.assign(triangles); else triangle_lanes_.clear();
   } else {
     bvh_ = WideBvh{};
     triangles_only_ = false;
-    triangle_pairs_.clear();
+    triangle_lanes_.clear();
     scene_rank_.clear();
   }
 }
@@ -144,9 +145,9 @@ inline double next_up(double t) {
 }
 }  // namespace
 
-bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit) const {
+template <class Count>
+int Scene::closest_primitive(const Ray& r, double t_min, double& t_best, Count count) const {
   int best = -1;
-  double t_best = t_max;
   auto consider = [&](int prim, double t, double& tm) {
     if (t > t_min && (t < tm || (t == tm && best >= 0 &&
                                  scene_rank_[static_cast<std::size_t>(prim)] < scene_rank_[static_cast<std::size_t>(best)]))) {
@@ -155,46 +156,56 @@ bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit)
     }
   };
   if (use_bvh_ && triangles_only_) {
-    // A mesh: in leaf order primitive i is triangle i, so no dispatch on the kind, and
-    // triangles are tested two at a time (the second against the t_max the first saw, which
-    // `consider` then checks against the updated one).
-    bvh_.closest(r, t_min, t_best, [&](int first, int count, double& tm) {
-      int prim = first;
-      for (; prim + 1 < first + count; prim += 2) {
-        double t[2];
-        intersect_triangle_pair(triangle_pairs_, prim, r, t_min, next_up(tm), t);
-        consider(prim, t[0], tm);
-        consider(prim + 1, t[1], tm);
+    // A mesh: in leaf order primitive i is triangle i, so no dispatch on the kind, and a
+    // leaf's triangles are tested four at a time (lanes past the leaf are ignored; each lane
+    // against the t_max of the group's start, which `consider` then checks against the
+    // updated one).
+    bvh_.closest(r, t_min, t_best, [&](int first, int n, double& tm) {
+      for (int prim = first; prim < first + n; prim += 4) {
+        double t[4];
+        intersect_triangles<Double4>(triangle_lanes_, prim, r, t_min, next_up(tm), t);
+        const int lanes = std::min(4, first + n - prim);
+        for (int l = 0; l < lanes; ++l) consider(prim + l, t[l], tm);
       }
-      if (prim < first + count)
-        consider(prim, intersect_triangle(triangles[static_cast<std::size_t>(prim)], r, t_min, next_up(tm)), tm);
-    });
+    }, count);
   } else if (use_bvh_) {
-    bvh_.closest(r, t_min, t_best, [&](int first, int count, double& tm) {
-      for (int prim = first; prim < first + count; ++prim) consider(prim, hit_t(*this, prim, r, t_min, next_up(tm)), tm);
-    });
+    bvh_.closest(r, t_min, t_best, [&](int first, int n, double& tm) {
+      for (int prim = first; prim < first + n; ++prim) consider(prim, hit_t(*this, prim, r, t_min, next_up(tm)), tm);
+    }, count);
   } else {
     for (int i = 0; i < static_cast<int>(primitives.size()); ++i) {
       const double t = hit_t(*this, i, r, t_min, t_best);
       if (t > t_min) { t_best = t; best = i; }
     }
   }
+  return best;
+}
+
+bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit) const {
+  double t_best = t_max;
+  const int best = closest_primitive(r, t_min, t_best, NoTraversalCount{});
   if (best < 0) return false;
   fill_hit(best, r, t_best, hit);
   return true;
 }
 
+TraversalCounts Scene::traversal_counts(const Ray& r, double t_min, double t_max) const {
+  TraversalCounts counts;
+  if (use_bvh_) closest_primitive(r, t_min, t_max, TraversalCounter{&counts});
+  return counts;
+}
+
 bool Scene::occluded(const Ray& r, double t_min, double t_max) const {
   if (use_bvh_ && triangles_only_)
-    return bvh_.any(r, t_min, t_max, [&](int first, int count) {
-      int prim = first;
-      for (; prim + 1 < first + count; prim += 2) {
-        double t[2];
-        intersect_triangle_pair(triangle_pairs_, prim, r, t_min, t_max, t);
-        if (t[0] > t_min || t[1] > t_min) return true;
+    return bvh_.any(r, t_min, t_max, [&](int first, int n) {
+      for (int prim = first; prim < first + n; prim += 4) {
+        double t[4];
+        intersect_triangles<Double4>(triangle_lanes_, prim, r, t_min, t_max, t);
+        const int lanes = std::min(4, first + n - prim);
+        for (int l = 0; l < lanes; ++l)
+          if (t[l] > t_min) return true;
       }
-      return prim < first + count &&
-             intersect_triangle(triangles[static_cast<std::size_t>(prim)], r, t_min, t_max) > t_min;
+      return false;
     });
   if (use_bvh_)
     return bvh_.any(r, t_min, t_max, [&](int first, int count) {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "render/geometry/triangle_pair.h"
+#include "render/geometry/triangle_lanes.h"
 #include "render/geometry/wide_bvh.h"
 #include "render/geometry/shapes.h"
 #include "render/scene/camera.h"
@@ -75,6 +75,8 @@ class Scene {
 
   // Closest surface hit in (t_min, t_max).
   bool intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit) const;
+  // The BVH work of that query (zero counts without a BVH), for benchmarks.
+  TraversalCounts traversal_counts(const Ray& r, double t_min, double t_max) const;
   // Any surface hit in (t_min, t_max) (shadow rays).
   bool occluded(const Ray& r, double t_min, double t_max) const;
   // Closest area-light hit (lights are not surfaces: they do not occlude, as in NRenderer).
@@ -86,10 +88,13 @@ class Scene {
   WideBvh bvh_;  // built from the binary SAH tree, which is not kept
   bool use_bvh_ = false;
   bool triangles_only_ = false;  // with the BVH: primitive i is triangles[i]
-  TriangleSoA triangle_pairs_;   // with triangles_only_: the triangles for the paired leaf test
+  TriangleSoA triangle_lanes_;   // with triangles_only_: the triangles for the four-lane leaf test
   std::vector<int> scene_rank_;  // with the BVH: primitive i's index before reordering (ties)
   SceneFeatures features_;
   void fill_hit(int prim, const Ray& r, double t, SurfaceHit& hit) const;
+  // The closest primitive in (t_min, t_best), or −1; lowers t_best to its t.
+  template <class Count>
+  int closest_primitive(const Ray& r, double t_min, double& t_best, Count count) const;
 };
 
 }  // namespace lumiflow::render
