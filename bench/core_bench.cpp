@@ -1,6 +1,11 @@
 // Core building blocks: random numbers, hashing, Fresnel, deterministic reductions.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <atomic>
+#include <thread>
+#include <vector>
+
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "core/sha256.h"
@@ -45,6 +50,65 @@ void BM_DeterministicSum(benchmark::State& state) {
   state.counters["elements"] = double(n);  // deterministic counter
 }
 BENCHMARK(BM_DeterministicSum)->Args({1 << 20, 1})->Args({1 << 20, 2});
+
+// What two threads can give on this machine, as the floor and ceiling of the grid steps'
+// speed-ups (README, "Why the grids do not scale"):
+//  - BM_ForkJoin: one parallel_for of no work, i.e. an OpenMP fork and join;
+//  - BM_CoreRoundTrip: one cache line passed to the other core and back (two std::threads
+//    spinning on an atomic), the least any cross-thread hand-off costs;
+//  - BM_StreamingStencil: a 3-point stencil over n doubles, the kind of loop a grid step
+//    is made of; its 2-thread speed-up is what shared memory bandwidth allows.
+void BM_ForkJoin(benchmark::State& state) {
+  lumiflow::ThreadScope threads(static_cast<int>(state.range(0)));
+  std::vector<double> slots(16 * 8, 0.0);
+  for (auto _ : state) {
+    lumiflow::parallel_for(2, [&](std::ptrdiff_t i) { slots[static_cast<std::size_t>(i * 8)] += 1.0; });
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_ForkJoin)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+void BM_CoreRoundTrip(benchmark::State& state) {
+  alignas(64) std::atomic<std::int64_t> ball{0};
+  std::atomic<bool> stop{false};
+  std::thread partner([&] {
+    std::int64_t seen = 0;
+    while (!stop.load(std::memory_order_relaxed)) {
+      const std::int64_t v = ball.load(std::memory_order_acquire);
+      if (v != seen && (v & 1)) {
+        ball.store(v + 1, std::memory_order_release);
+        seen = v + 1;
+      }
+    }
+  });
+  std::int64_t v = 0;
+  for (auto _ : state) {
+    ball.store(++v, std::memory_order_release);  // odd: the partner's turn
+    while (ball.load(std::memory_order_acquire) != v + 1) {}
+    ++v;
+  }
+  stop = true;
+  partner.join();
+  state.SetLabel("needs two free cores");
+}
+BENCHMARK(BM_CoreRoundTrip)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_StreamingStencil(benchmark::State& state) {
+  const auto n = static_cast<std::ptrdiff_t>(state.range(0));
+  lumiflow::ThreadScope threads(static_cast<int>(state.range(1)));
+  std::vector<double> x(static_cast<std::size_t>(n), 1.0), b(x.size(), 2.0), y(x.size(), 0.0);
+  constexpr std::ptrdiff_t kRow = 64;  // rows of 64, as the grid loops go row by row
+  for (auto _ : state) {
+    lumiflow::parallel_for(n / kRow, [&](std::ptrdiff_t r) {
+      const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(1, r * kRow), hi = std::min(n - 1, (r + 1) * kRow);
+      for (std::ptrdiff_t i = lo; i < hi; ++i) y[i] = 2.0 * x[i] - x[i - 1] - x[i + 1] - b[i];
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["cells"] = double(n);
+}
+BENCHMARK(BM_StreamingStencil)->ArgsProduct({{10000, 65536, 262144, 2097152}, {1, 2}})->ArgNames({"n", "threads"})->UseRealTime();
 
 void BM_Sha256(benchmark::State& state) {
   const std::string data(static_cast<std::size_t>(state.range(0)), 'x');
