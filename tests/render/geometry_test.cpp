@@ -162,6 +162,40 @@ TEST(Bvh, MeshHitsEqualBruteForce) {
   EXPECT_GT(compare_with_brute_force(scene, rng, 6), 5000);
 }
 
+// The traversal counts: none without a BVH; with one, every query tests the root, a hit
+// needs a leaf and a primitive, a leaf holds at most max_leaf primitives, and a ray that
+// misses the mesh's box tests only the root.
+TEST(Bvh, TraversalCountsAreConsistent) {
+  Rng rng(19);
+  Scene scene;
+  scene.add_material(Material{});
+  for (int i = 0; i < 3000; ++i) scene.add_triangle(random_triangle(rng, 2, 0.3), 0);
+  Scene linear = scene;
+  linear.prepare(Accel::None);
+  scene.prepare(Accel::Bvh);
+  const int max_leaf = BvhBuildParams{}.max_leaf;
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Ray r{rnd(rng, -3, 3), normalize(rnd(rng, -1, 1))};
+    const TraversalCounts none = linear.traversal_counts(r, 1e-9, kInfinity);
+    EXPECT_EQ(none.nodes + none.leaves + none.primitives, 0);
+    const TraversalCounts c = scene.traversal_counts(r, 1e-9, kInfinity);
+    SurfaceHit h;
+    const bool hit = scene.intersect(r, 1e-9, kInfinity, h);
+    EXPECT_GE(c.nodes, 1);
+    EXPECT_GE(c.primitives, c.leaves);
+    EXPECT_LE(c.primitives, c.leaves * max_leaf);
+    if (hit) {
+      EXPECT_GE(c.leaves, 1);
+      ++hits;
+    }
+  }
+  EXPECT_GT(hits, 500);
+  const TraversalCounts away = scene.traversal_counts({{10, 10, 10}, {0, 0, 1}}, 1e-9, kInfinity);
+  EXPECT_EQ(away.nodes, 1);
+  EXPECT_EQ(away.leaves, 0);
+}
+
 // Coincident primitives (the same triangle twice, with different materials) hit at exactly
 // the same t: the BVH must report the one first in the scene, as the linear loop does,
 // whatever order its traversal meets them in.
