@@ -1,7 +1,7 @@
 // Bounding volume hierarchy over primitive boxes, built with the surface area heuristic
 // (MacDonald & Booth 1990; binned build as in Wald 2007 and pbrt-v4 §7.3).
 //
-// Parameters (defaults): max_leaf 2 primitives, 16 bins per axis, traversal/intersection
+// Parameters (defaults): max_leaf 4 primitives, 16 bins per axis, traversal/intersection
 // cost ratio 1 (pbrt's). Nodes are stored depth-first: an interior node's first child
 // follows it, the second child is at `offset`. The BVH holds only indices into the caller's
 // primitives, so the same tree serves spheres, triangles and parallelograms mixed. Rays do
