@@ -24,7 +24,6 @@ class TriangleSoA {
  public:
   static constexpr int kPad = 3;
   void assign(const std::vector<Triangle>& tris) {
-    count_ = static_cast<int>(tris.size());
     for (auto& c : coord_) c.assign(tris.size() + kPad, 0.0);
     for (std::size_t i = 0; i < tris.size(); ++i)
       for (int a = 0; a < 3; ++a) {
@@ -35,12 +34,11 @@ class TriangleSoA {
   }
   void clear() {
     for (auto& c : coord_) c.clear();
-    count_ = 0;
   }
-  int size() const { return count_; }
   // Coordinate k (v0 x,y,z, e1 x,y,z, e2 x,y,z) of triangles i, i + 1, … (one per lane).
   template <class V>
   V lanes(int k, int i) const {
+    static_assert(sizeof(V) <= sizeof(double) * (kPad + 1), "the padding covers the lanes past the end");
     V v;
     std::memcpy(&v, coord_[k].data() + i, sizeof v);
     return v;
@@ -48,7 +46,6 @@ class TriangleSoA {
 
  private:
   std::vector<double> coord_[9];
-  int count_ = 0;
 };
 
 // t of triangles i, i + 1, … (one per lane of V, e.g. Double4) in (t_min, t_max), or −1 for
