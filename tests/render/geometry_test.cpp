@@ -173,7 +173,7 @@ TEST(Bvh, TraversalCountsAreConsistent) {
   Scene linear = scene;
   linear.prepare(Accel::None);
   scene.prepare(Accel::Bvh);
-  const int max_leaf = BvhBuildParams{}.max_leaf;
+  const int max_leaf = BvhBuildParams::kMeshLeaf;  // a triangle-only scene
   int hits = 0;
   for (int i = 0; i < 2000; ++i) {
     const Ray r{rnd(rng, -3, 3), normalize(rnd(rng, -1, 1))};

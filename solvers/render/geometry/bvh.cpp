@@ -95,8 +95,11 @@ struct Builder {
 
 }  // namespace
 
-void Bvh::build(const std::vector<Aabb>& boxes, const BvhBuildParams& params) {
-  if (params.max_leaf < 1 || params.bins < 2) throw std::invalid_argument("BVH: max_leaf >= 1 and bins >= 2");
+void Bvh::build(const std::vector<Aabb>& boxes, const BvhBuildParams& requested) {
+  if (requested.max_leaf < 0 || requested.bins < 2)
+    throw std::invalid_argument("BVH: max_leaf >= 0 (0: by primitive kind) and bins >= 2");
+  BvhBuildParams params = requested;
+  if (params.max_leaf == 0) params.max_leaf = BvhBuildParams::kMixedLeaf;
   nodes_.clear();
   order_.resize(boxes.size());
   for (std::size_t i = 0; i < boxes.size(); ++i) order_[i] = static_cast<int>(i);

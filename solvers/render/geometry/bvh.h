@@ -1,7 +1,7 @@
 // Bounding volume hierarchy over primitive boxes, built with the surface area heuristic
 // (MacDonald & Booth 1990; binned build as in Wald 2007 and pbrt-v4 §7.3).
 //
-// Parameters (defaults): max_leaf 4 primitives, 16 bins per axis, traversal/intersection
+// Parameters (defaults): max_leaf 2 primitives (4 for triangle meshes), 16 bins per axis, traversal/intersection
 // cost ratio 1 (pbrt's). Nodes are stored depth-first: an interior node's first child
 // follows it, the second child is at `offset`. The BVH holds only indices into the caller's
 // primitives, so the same tree serves spheres, triangles and parallelograms mixed. Rays do
@@ -42,7 +42,13 @@ struct BvhNode {
 };
 
 struct BvhBuildParams {
-  int max_leaf = 4;  // one four-lane triangle test (triangle_lanes.h); see BM_PrimaryRays for nodes, leaves and triangles per ray
+  // Primitives per leaf at most. 0 picks by kind: Scene::prepare takes kMeshLeaf for a mesh
+  // (triangles only: a leaf is one four-lane test, triangle_lanes.h; sphere100k primary rays
+  // visit 6.69 nodes instead of 7.39 with leaves of 2) and kMixedLeaf otherwise (primitives
+  // tested one by one: leaves of 4 took 6–70 % longer in BM_AccelCrossover, 4 to 64
+  // primitives); Bvh::build alone takes kMixedLeaf.
+  static constexpr int kMeshLeaf = 4, kMixedLeaf = 2;
+  int max_leaf = 0;
   int bins = 16;
   double traversal_cost = 1.0;  // SAH cost of a traversal step, in primitive intersections
 };

@@ -46,6 +46,11 @@ void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
   use_bvh_ = accel == Accel::Bvh ||
              (accel == Accel::Auto && static_cast<int>(primitives.size()) >= bvh_min_primitives);
   if (use_bvh_) {
+    if (bvh.max_leaf == 0) {  // by kind: a mesh's leaves are four-lane tests
+      const bool mesh = std::all_of(primitives.begin(), primitives.end(),
+                                    [](const Primitive& p) { return p.kind == ShapeKind::Triangle; });
+      bvh.max_leaf = mesh ? BvhBuildParams::kMeshLeaf : BvhBuildParams::kMixedLeaf;
+    }
     std::vector<Aabb> boxes;
     boxes.reserve(primitives.size());
     for (const Primitive& p : primitives) {
