@@ -2,6 +2,7 @@
 // smooth ones; interpolation exact for linear fields; grid bookkeeping.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,7 @@
 
 #include "core/rng.h"
 #include "euler/grid/cubic4.h"
+#include "euler/grid/loops.h"
 #include "euler/grid/mac_grid.h"
 
 namespace lumiflow::euler {
@@ -237,6 +239,27 @@ TEST(MacGrid, BoundaryFacesAndWalls) {
   EXPECT_TRUE(g.solid_cell({-1, 0}));
   EXPECT_TRUE(g.has_solids());
   EXPECT_THROW(MacGrid<2>({0, 4}, 1.0), std::invalid_argument);
+}
+
+// blocked_sum's association, written out: blocks of kReductionBlock in order, inside a block
+// index i into partial sum i mod 8, the partial sums added pairwise. The same bits with one
+// and two threads, for lengths below and above the parallel threshold and with a ragged tail.
+TEST(Loops, BlockedSumHasItsDocumentedAssociation) {
+  for (const std::ptrdiff_t n : {std::ptrdiff_t{5}, std::ptrdiff_t{4099}, std::ptrdiff_t{20011}}) {
+    auto f = [](std::ptrdiff_t i) { return 1.0 / double(i + 1) - (i % 3 == 0 ? 0.3 : 0.0); };
+    double expected = 0.0;
+    for (std::ptrdiff_t b = 0; b < n; b += kReductionBlock) {
+      double s[kSumLanes] = {};
+      for (std::ptrdiff_t i = b; i < std::min(n, b + kReductionBlock); ++i) s[(i - b) % kSumLanes] += f(i);
+      const double block = ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+      expected += block;
+    }
+    for (const int threads : {1, 2}) {
+      ThreadScope scope(threads);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(blocked_sum(n, f)), std::bit_cast<std::uint64_t>(expected))
+          << "n " << n << ", threads " << threads;
+    }
+  }
 }
 
 }  // namespace

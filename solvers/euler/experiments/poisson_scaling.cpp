@@ -129,7 +129,7 @@ void run_scaling(const ScalingParams& p, harness::CaseContext& ctx) {
 
 harness::SolverInfo poisson_scaling_solver_info() {
   return harness::make_solver<ScalingParams>(
-      "euler_poisson_scaling", "euler", 1,
+      "euler_poisson_scaling", "euler", 2,
       "Time-to-residual of the pressure Poisson solvers on the seed's smoke scenes at several grid sizes", run_scaling);
 }
 

@@ -214,7 +214,7 @@ void run_smoke(const SmokeDriverParams& p, harness::CaseContext& ctx) {
 
 harness::SolverInfo smoke_solver_info() {
   return harness::make_solver<SmokeDriverParams>(
-      "euler_smoke", "euler", 2,
+      "euler_smoke", "euler", 3,
       "Grid smoke (MAC grid, semi-Lagrangian advection, Boussinesq buoyancy, projection) on a 2D or 3D scene",
       run_smoke);
 }

@@ -4,12 +4,12 @@
 // machine (bench/euler): at 8192 cells the seed's 12×36×36 step runs 1.26× faster on 2 threads
 // and 256² 1.33×; at 32768 they lost most of that (1.02×, 1.24×). Smaller 2D grids step on one
 // thread altogether (SmokeParams::serial_cells). Both paths give the same bits: loop bodies
-// write disjoint slots, and blocked_sum associates exactly as deterministic_sum does (fixed
-// blocks summed in order).
+// write disjoint slots, and blocked_sum's association is fixed (below), whatever the threads.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include "core/parallel.h"
 
@@ -27,16 +27,37 @@ void maybe_parallel_for(std::ptrdiff_t n, std::ptrdiff_t work, F&& f) {
   }
 }
 
+// Sums of f(i) in one fixed association, for any thread count: blocks of kReductionBlock
+// indices added in order; inside a block, index i goes to partial sum i mod kSumLanes (in
+// index order) and the partial sums are added pairwise. The partial sums are independent
+// chains, so a block sums at the adder's throughput and vectorises; one chain, as a plain
+// loop has it, waits for each addition (a 64³ dot product took 0.3 ms that way).
+inline constexpr int kSumLanes = 8;
+
+template <class F>
+double lane_block_sum(std::ptrdiff_t begin, std::ptrdiff_t end, F& f) {
+  double s[kSumLanes] = {};
+  std::ptrdiff_t i = begin;
+  for (; i + kSumLanes <= end; i += kSumLanes)
+    for (int l = 0; l < kSumLanes; ++l) s[l] += f(i + l);
+  for (int l = 0; i < end; ++i, ++l) s[l] += f(i);
+  for (int w = 1; w < kSumLanes; w *= 2)  // ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7))
+    for (int l = 0; l < kSumLanes; l += 2 * w) s[l] += s[l + w];
+  return s[0];
+}
+
 template <class F>
 double blocked_sum(std::ptrdiff_t n, F&& f) {
-  if (n >= kParallelCells) return deterministic_sum<double>(n, f);
+  const std::ptrdiff_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
+  auto block = [&](std::ptrdiff_t b) { return lane_block_sum(b * kReductionBlock, std::min(n, (b + 1) * kReductionBlock), f); };
   double total = 0.0;
-  for (std::ptrdiff_t b = 0; b < n; b += kReductionBlock) {
-    double s = 0.0;
-    const std::ptrdiff_t end = std::min(n, b + kReductionBlock);
-    for (std::ptrdiff_t i = b; i < end; ++i) s += f(i);
-    total += s;
+  if (n < kParallelCells || single_threaded()) {
+    for (std::ptrdiff_t b = 0; b < blocks; ++b) total += block(b);
+    return total;
   }
+  std::vector<double> partial(static_cast<std::size_t>(blocks));
+  parallel_for(blocks, [&](std::ptrdiff_t b) { partial[static_cast<std::size_t>(b)] = block(b); });
+  for (double p : partial) total += p;
   return total;
 }
 

@@ -260,15 +260,11 @@ struct PoissonLevel {
   }
   // Removes the mean of v over each connected region (projects onto the range of A) and
   // returns the largest change |before − after| over the cells with an equation (diag > 0).
-  // The sums run in index order on one thread (their association fixes the bits); the
-  // subtraction runs in parallel blocks.
+  // One region (the usual case) is summed as blocked_sum associates; several in index order.
   double remove_null_space(std::vector<double>& v) const {
     std::vector<double> mean(static_cast<std::size_t>(components), 0.0);
-    if (components == 1) {  // the usual case: the sum in a register, not through memory
-      double s = 0.0;
-      for (std::ptrdiff_t c = 0; c < size; ++c)
-        if (component[c] >= 0) s += v[c];
-      mean[0] = s;
+    if (components == 1) {
+      mean[0] = blocked_sum(size, [&](std::ptrdiff_t c) { return component[c] >= 0 ? v[c] : 0.0; });
     } else {
       for (std::ptrdiff_t c = 0; c < size; ++c)
         if (component[c] >= 0) mean[static_cast<std::size_t>(component[c])] += v[c];
