@@ -262,5 +262,20 @@ TEST(Loops, BlockedSumHasItsDocumentedAssociation) {
   }
 }
 
+// blocked_max is the plain maximum (NaN ignored) for 1 and 2 threads.
+TEST(Loops, BlockedMaxIsTheMaximumIgnoringNaN) {
+  for (const std::ptrdiff_t n : {std::ptrdiff_t{5}, std::ptrdiff_t{4099}, std::ptrdiff_t{20011}}) {
+    auto f = [](std::ptrdiff_t i) {
+      return i % 97 == 5 ? std::numeric_limits<double>::quiet_NaN() : std::abs(std::sin(0.37 * double(i)));
+    };
+    double expected = 0.0;
+    for (std::ptrdiff_t i = 0; i < n; ++i) expected = std::max(expected, f(i));
+    for (const int threads : {1, 2}) {
+      ThreadScope scope(threads);
+      EXPECT_EQ(blocked_max(n, f, 0.0), expected) << "n " << n << ", threads " << threads;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lumiflow::euler

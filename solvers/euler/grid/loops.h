@@ -61,11 +61,42 @@ double blocked_sum(std::ptrdiff_t n, F&& f) {
   return total;
 }
 
+// Maximum of f(i) (NaN ignored, as std::max(m, NaN) ignores it), in the blocks and lanes of
+// blocked_sum: the same value in any order for the non-negative values it is used for (no
+// −0 to tell from +0), with eight independent chains instead of one.
+template <class F>
+double lane_block_max(std::ptrdiff_t begin, std::ptrdiff_t end, F& f, double lowest) {
+  double m[kSumLanes];
+  for (double& x : m) x = lowest;
+  std::ptrdiff_t i = begin;
+  for (; i + kSumLanes <= end; i += kSumLanes)
+    for (int l = 0; l < kSumLanes; ++l) {
+      const double v = f(i + l);
+      m[l] = v > m[l] ? v : m[l];
+    }
+  for (int l = 0; i < end; ++i, ++l) {
+    const double v = f(i);
+    m[l] = v > m[l] ? v : m[l];
+  }
+  double r = lowest;
+  for (double x : m) r = x > r ? x : r;
+  return r;
+}
+
 template <class F>
 double blocked_max(std::ptrdiff_t n, F&& f, double lowest) {
-  if (n >= kParallelCells) return parallel_max<double>(n, f, lowest);
+  const std::ptrdiff_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
+  auto block = [&](std::ptrdiff_t b) {
+    return lane_block_max(b * kReductionBlock, std::min(n, (b + 1) * kReductionBlock), f, lowest);
+  };
   double m = lowest;
-  for (std::ptrdiff_t i = 0; i < n; ++i) m = std::max(m, static_cast<double>(f(i)));
+  if (n < kParallelCells || single_threaded()) {
+    for (std::ptrdiff_t b = 0; b < blocks; ++b) m = std::max(m, block(b));
+    return m;
+  }
+  std::vector<double> partial(static_cast<std::size_t>(blocks));
+  parallel_for(blocks, [&](std::ptrdiff_t b) { partial[static_cast<std::size_t>(b)] = block(b); });
+  for (double p : partial) m = std::max(m, p);
   return m;
 }
 
