@@ -60,7 +60,7 @@ BENCHMARK(BM_DeterministicSum)->Args({1 << 20, 1})->Args({1 << 20, 2});
 //    is made of; its 2-thread speed-up is what shared memory bandwidth allows.
 void BM_ForkJoin(benchmark::State& state) {
   lumiflow::ThreadScope threads(static_cast<int>(state.range(0)));
-  std::vector<double> slots(16 * 8, 0.0);
+  std::vector<double> slots(16, 0.0);  // two slots a cache line apart
   for (auto _ : state) {
     lumiflow::parallel_for(2, [&](std::ptrdiff_t i) { slots[static_cast<std::size_t>(i * 8)] += 1.0; });
     benchmark::ClobberMemory();
@@ -93,22 +93,34 @@ void BM_CoreRoundTrip(benchmark::State& state) {
 }
 BENCHMARK(BM_CoreRoundTrip)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+// BM_StreamingStencil with range(2) = 1 hands out chunks of 16 rows dynamically instead
+// (parallel_for_dynamic): that evens out unequal cores, but moves rows between their caches.
 void BM_StreamingStencil(benchmark::State& state) {
   const auto n = static_cast<std::ptrdiff_t>(state.range(0));
   lumiflow::ThreadScope threads(static_cast<int>(state.range(1)));
+  const bool dynamic = state.range(2) == 1;
   std::vector<double> x(static_cast<std::size_t>(n), 1.0), b(x.size(), 2.0), y(x.size(), 0.0);
   constexpr std::ptrdiff_t kRow = 64;  // rows of 64, as the grid loops go row by row
+  const std::ptrdiff_t rows_per_chunk = dynamic ? 16 : 1;
+  auto chunk = [&](std::ptrdiff_t c) {
+    const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(1, c * rows_per_chunk * kRow);
+    const std::ptrdiff_t hi = std::min(n - 1, (c + 1) * rows_per_chunk * kRow);
+    for (std::ptrdiff_t i = lo; i < hi; ++i) y[i] = 2.0 * x[i] - x[i - 1] - x[i + 1] - b[i];
+  };
+  const std::ptrdiff_t chunks = (n / kRow + rows_per_chunk - 1) / rows_per_chunk;
   for (auto _ : state) {
-    lumiflow::parallel_for(n / kRow, [&](std::ptrdiff_t r) {
-      const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(1, r * kRow), hi = std::min(n - 1, (r + 1) * kRow);
-      for (std::ptrdiff_t i = lo; i < hi; ++i) y[i] = 2.0 * x[i] - x[i - 1] - x[i + 1] - b[i];
-    });
+    if (dynamic) lumiflow::parallel_for_dynamic(chunks, chunk);
+    else lumiflow::parallel_for(chunks, chunk);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["cells"] = double(n);
 }
-BENCHMARK(BM_StreamingStencil)->ArgsProduct({{10000, 65536, 262144, 2097152}, {1, 2}})->ArgNames({"n", "threads"})->UseRealTime();
+BENCHMARK(BM_StreamingStencil)
+    ->ArgsProduct({{10000, 65536, 262144, 2097152}, {1, 2}, {0}})
+    ->ArgsProduct({{65536, 262144}, {2}, {1}})
+    ->ArgNames({"n", "threads", "dynamic"})
+    ->UseRealTime();
 
 void BM_Sha256(benchmark::State& state) {
   const std::string data(static_cast<std::size_t>(state.range(0)), 'x');

@@ -27,77 +27,54 @@ void maybe_parallel_for(std::ptrdiff_t n, std::ptrdiff_t work, F&& f) {
   }
 }
 
-// Sums of f(i) in one fixed association, for any thread count: blocks of kReductionBlock
-// indices added in order; inside a block, index i goes to partial sum i mod kSumLanes (in
-// index order) and the partial sums are added pairwise. The partial sums are independent
-// chains, so a block sums at the adder's throughput and vectorises; one chain, as a plain
-// loop has it, waits for each addition (a 64³ dot product took 0.3 ms that way).
+// Reductions of f(i) over [0, n) in one fixed association, for any thread count: blocks of
+// kReductionBlock indices combined in order; inside a block, index i goes to partial result
+// i mod kSumLanes (in index order) and the partials are combined pairwise, ((p0 ∘ p1) ∘ (p2 ∘
+// p3)) ∘ ((p4 ∘ p5) ∘ (p6 ∘ p7)). The partials are independent chains, so a block reduces at
+// the adder's throughput and vectorises; one chain, as a plain loop has it, waits for each
+// operation (a 64³ dot product took 0.3 ms that way).
 inline constexpr int kSumLanes = 8;
 
-template <class F>
-double lane_block_sum(std::ptrdiff_t begin, std::ptrdiff_t end, F& f) {
-  double s[kSumLanes] = {};
+template <class F, class Op>
+double lane_block_reduce(std::ptrdiff_t begin, std::ptrdiff_t end, F& f, double init, Op op) {
+  double part[kSumLanes];
+  for (double& x : part) x = init;
   std::ptrdiff_t i = begin;
   for (; i + kSumLanes <= end; i += kSumLanes)
-    for (int l = 0; l < kSumLanes; ++l) s[l] += f(i + l);
-  for (int l = 0; i < end; ++i, ++l) s[l] += f(i);
-  for (int w = 1; w < kSumLanes; w *= 2)  // ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7))
-    for (int l = 0; l < kSumLanes; l += 2 * w) s[l] += s[l + w];
-  return s[0];
+    for (int l = 0; l < kSumLanes; ++l) part[l] = op(part[l], f(i + l));
+  for (int l = 0; i < end; ++i, ++l) part[l] = op(part[l], f(i));
+  for (int w = 1; w < kSumLanes; w *= 2)
+    for (int l = 0; l < kSumLanes; l += 2 * w) part[l] = op(part[l], part[l + w]);
+  return part[0];
 }
 
-template <class F>
-double blocked_sum(std::ptrdiff_t n, F&& f) {
+template <class F, class Op>
+double blocked_reduce(std::ptrdiff_t n, F& f, double init, Op op) {
   const std::ptrdiff_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
-  auto block = [&](std::ptrdiff_t b) { return lane_block_sum(b * kReductionBlock, std::min(n, (b + 1) * kReductionBlock), f); };
-  double total = 0.0;
+  auto block = [&](std::ptrdiff_t b) {
+    return lane_block_reduce(b * kReductionBlock, std::min(n, (b + 1) * kReductionBlock), f, init, op);
+  };
+  double total = init;
   if (n < kParallelCells || single_threaded()) {
-    for (std::ptrdiff_t b = 0; b < blocks; ++b) total += block(b);
+    for (std::ptrdiff_t b = 0; b < blocks; ++b) total = op(total, block(b));
     return total;
   }
   std::vector<double> partial(static_cast<std::size_t>(blocks));
   parallel_for(blocks, [&](std::ptrdiff_t b) { partial[static_cast<std::size_t>(b)] = block(b); });
-  for (double p : partial) total += p;
+  for (double p : partial) total = op(total, p);
   return total;
 }
 
-// Maximum of f(i) (NaN ignored, as std::max(m, NaN) ignores it), in the blocks and lanes of
-// blocked_sum: the same value in any order for the non-negative values it is used for (no
-// −0 to tell from +0), with eight independent chains instead of one.
 template <class F>
-double lane_block_max(std::ptrdiff_t begin, std::ptrdiff_t end, F& f, double lowest) {
-  double m[kSumLanes];
-  for (double& x : m) x = lowest;
-  std::ptrdiff_t i = begin;
-  for (; i + kSumLanes <= end; i += kSumLanes)
-    for (int l = 0; l < kSumLanes; ++l) {
-      const double v = f(i + l);
-      m[l] = v > m[l] ? v : m[l];
-    }
-  for (int l = 0; i < end; ++i, ++l) {
-    const double v = f(i);
-    m[l] = v > m[l] ? v : m[l];
-  }
-  double r = lowest;
-  for (double x : m) r = x > r ? x : r;
-  return r;
+double blocked_sum(std::ptrdiff_t n, F&& f) {
+  return blocked_reduce(n, f, 0.0, [](double a, double b) { return a + b; });
 }
 
+// Maximum of f(i), NaN ignored (as std::max(m, NaN) ignores it). The lanes do not change the
+// value for the non-negative values it is used for (no −0 to tell from +0).
 template <class F>
 double blocked_max(std::ptrdiff_t n, F&& f, double lowest) {
-  const std::ptrdiff_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
-  auto block = [&](std::ptrdiff_t b) {
-    return lane_block_max(b * kReductionBlock, std::min(n, (b + 1) * kReductionBlock), f, lowest);
-  };
-  double m = lowest;
-  if (n < kParallelCells || single_threaded()) {
-    for (std::ptrdiff_t b = 0; b < blocks; ++b) m = std::max(m, block(b));
-    return m;
-  }
-  std::vector<double> partial(static_cast<std::size_t>(blocks));
-  parallel_for(blocks, [&](std::ptrdiff_t b) { partial[static_cast<std::size_t>(b)] = block(b); });
-  for (double p : partial) m = std::max(m, p);
-  return m;
+  return blocked_reduce(n, f, lowest, [](double m, double v) { return v > m ? v : m; });
 }
 
 }  // namespace lumiflow::euler

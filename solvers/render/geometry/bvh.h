@@ -1,11 +1,12 @@
 // Bounding volume hierarchy over primitive boxes, built with the surface area heuristic
 // (MacDonald & Booth 1990; binned build as in Wald 2007 and pbrt-v4 §7.3).
 //
-// Parameters (defaults): max_leaf 2 primitives (4 for triangle meshes), 16 bins per axis, traversal/intersection
-// cost ratio 1 (pbrt's). Nodes are stored depth-first: an interior node's first child
-// follows it, the second child is at `offset`. The BVH holds only indices into the caller's
-// primitives, so the same tree serves spheres, triangles and parallelograms mixed. Rays do
-// not traverse this tree: it is collapsed into the wide WideBvh (wide_bvh.h, 8 or 4 children).
+// Parameters (defaults): max_leaf 2 primitives (4 for triangle meshes), 16 bins per axis,
+// traversal/intersection cost ratio 1 (pbrt's). Nodes are stored depth-first: an interior
+// node's first child follows it, the second child is at `offset`. The BVH holds only indices
+// into the caller's primitives, so the same tree serves spheres, triangles and parallelograms
+// mixed. Rays do not traverse this tree: it is collapsed into the wide WideBvh (wide_bvh.h,
+// 8 or 4 children).
 #pragma once
 #include <cmath>
 #include <cstdint>

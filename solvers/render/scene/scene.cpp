@@ -46,11 +46,9 @@ void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
   use_bvh_ = accel == Accel::Bvh ||
              (accel == Accel::Auto && static_cast<int>(primitives.size()) >= bvh_min_primitives);
   if (use_bvh_) {
-    if (bvh.max_leaf == 0) {  // by kind: a mesh's leaves are four-lane tests
-      const bool mesh = std::all_of(primitives.begin(), primitives.end(),
-                                    [](const Primitive& p) { return p.kind == ShapeKind::Triangle; });
-      bvh.max_leaf = mesh ? BvhBuildParams::kMeshLeaf : BvhBuildParams::kMixedLeaf;
-    }
+    triangles_only_ = triangles.size() == primitives.size();
+    if (bvh.max_leaf == 0)  // by kind: a mesh's leaves are four-lane tests
+      bvh.max_leaf = triangles_only_ ? BvhBuildParams::kMeshLeaf : BvhBuildParams::kMixedLeaf;
     std::vector<Aabb> boxes;
     boxes.reserve(primitives.size());
     for (const Primitive& p : primitives) {
@@ -91,7 +89,6 @@ void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
     triangles = std::move(tri);
     parallelograms = std::move(par);
     bvh_.build(binary);  // leaves now index the reordered primitives directly
-    triangles_only_ = triangles.size() == primitives.size();
     if (triangles_only_) triangle_lanes_.assign(triangles); else triangle_lanes_.clear();
   } else {
     bvh_ = WideBvh{};
