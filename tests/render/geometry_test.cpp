@@ -163,8 +163,10 @@ TEST(Bvh, MeshHitsEqualBruteForce) {
 }
 
 // The traversal counts: none without a BVH; with one, every query tests the root, a hit
-// needs a leaf and a primitive, a leaf holds at most max_leaf primitives, and a ray that
-// misses the mesh's box tests only the root.
+// needs a leaf and a primitive, a leaf holds at most 16 primitives (the SAH builder's cap), and
+// a ray that misses the mesh's box tests only the root. The leaf size goes by kind: the mesh's
+// leaves (kMeshLeaf) hold more triangles on average than those of the same triangles with a
+// sphere added (kMixedLeaf).
 TEST(Bvh, TraversalCountsAreConsistent) {
   Rng rng(19);
   Scene scene;
@@ -173,7 +175,6 @@ TEST(Bvh, TraversalCountsAreConsistent) {
   Scene linear = scene;
   linear.prepare(Accel::None);
   scene.prepare(Accel::Bvh);
-  const int max_leaf = BvhBuildParams::kMeshLeaf;  // a triangle-only scene
   int hits = 0;
   for (int i = 0; i < 2000; ++i) {
     const Ray r{rnd(rng, -3, 3), normalize(rnd(rng, -1, 1))};
@@ -184,13 +185,28 @@ TEST(Bvh, TraversalCountsAreConsistent) {
     const bool hit = scene.intersect(r, 1e-9, kInfinity, h);
     EXPECT_GE(c.nodes, 1);
     EXPECT_GE(c.primitives, c.leaves);
-    EXPECT_LE(c.primitives, c.leaves * max_leaf);
+    EXPECT_LE(c.primitives, c.leaves * 16);
     if (hit) {
       EXPECT_GE(c.leaves, 1);
       ++hits;
     }
   }
   EXPECT_GT(hits, 500);
+  TraversalCounts mesh_total, mixed_total;
+  Scene mixed = linear;
+  mixed.add_sphere({{0, 0, 0}, 0.5}, 0);
+  mixed.prepare(Accel::Bvh);
+  for (int i = 0; i < 2000; ++i) {
+    const Ray r{rnd(rng, -3, 3), normalize(rnd(rng, -1, 1))};
+    const TraversalCounts c = scene.traversal_counts(r, 1e-9, kInfinity), m = mixed.traversal_counts(r, 1e-9, kInfinity);
+    mesh_total.leaves += c.leaves;
+    mesh_total.primitives += c.primitives;
+    mixed_total.leaves += m.leaves;
+    mixed_total.primitives += m.primitives;
+  }
+  const double mesh_per_leaf = double(mesh_total.primitives) / double(mesh_total.leaves);
+  const double mixed_per_leaf = double(mixed_total.primitives) / double(mixed_total.leaves);
+  EXPECT_GT(mesh_per_leaf, mixed_per_leaf + 0.5) << mesh_per_leaf << " against " << mixed_per_leaf;
   const TraversalCounts away = scene.traversal_counts({{10, 10, 10}, {0, 0, 1}}, 1e-9, kInfinity);
   EXPECT_EQ(away.nodes, 1);
   EXPECT_EQ(away.leaves, 0);

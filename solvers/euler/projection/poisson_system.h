@@ -271,22 +271,13 @@ struct PoissonLevel {
     }
     for (int k = 0; k < components; ++k)
       mean[static_cast<std::size_t>(k)] /= static_cast<double>(component_size[static_cast<std::size_t>(k)]);
-    const std::ptrdiff_t blocks = (size + kReductionBlock - 1) / kReductionBlock;
-    std::vector<double> block_change(static_cast<std::size_t>(blocks), 0.0);
-    maybe_parallel_for(blocks, size, [&](std::ptrdiff_t blk) {
-      double m = 0.0;
-      const std::ptrdiff_t end = std::min(size, (blk + 1) * kReductionBlock);
-      for (std::ptrdiff_t c = blk * kReductionBlock; c < end; ++c)
-        if (component[c] >= 0) {
-          const double before = v[c];
-          v[c] -= mean[static_cast<std::size_t>(component[c])];
-          if (diag[c] > 0) m = std::max(m, std::abs(before - v[c]));
-        }
-      block_change[static_cast<std::size_t>(blk)] = m;
-    });
-    double change = 0.0;
-    for (double m : block_change) change = std::max(change, m);
-    return change;
+    // The subtraction, with the largest change as a blocked maximum (f runs once per cell).
+    return blocked_max(size, [&](std::ptrdiff_t c) {
+      if (component[c] < 0) return 0.0;
+      const double before = v[c];
+      v[c] -= mean[static_cast<std::size_t>(component[c])];
+      return diag[c] > 0 ? std::abs(before - v[c]) : 0.0;
+    }, 0.0);
   }
 };
 

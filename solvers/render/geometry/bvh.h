@@ -43,7 +43,8 @@ struct BvhNode {
 };
 
 struct BvhBuildParams {
-  // Primitives per leaf at most. 0 picks by kind: Scene::prepare takes kMeshLeaf for a mesh
+  // A node of at most max_leaf primitives becomes a leaf (the SAH also stops, at up to 16,
+  // where a split does not pay). 0 picks by kind: Scene::prepare takes kMeshLeaf for a mesh
   // (triangles only: a leaf is one four-lane test, triangle_lanes.h; sphere100k primary rays
   // visit 6.69 nodes instead of 7.39 with leaves of 2) and kMixedLeaf otherwise (primitives
   // tested one by one: leaves of 4 took 6–70 % longer in BM_AccelCrossover, 4 to 64
