@@ -86,6 +86,36 @@ void BM_Skips3D(benchmark::State& state) {
 }
 BENCHMARK(BM_Skips3D)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
+// One red–black Gauss–Seidel sweep of the fine pressure system (seed scene, n³ or n²): as
+// two half sweeps (range(2) = 0, one pass over memory and one fork/join each) or in one pass
+// (1, PoissonLevel::gauss_seidel_sweep: one fork/join and a barrier). Same bits either way.
+template <int Dim>
+void sweep_benchmark(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  ThreadScope threads(static_cast<int>(state.range(1)));
+  const bool one_pass = state.range(2) == 1;
+  const Scene<Dim> scene = seed_scene<Dim>(IVec<Dim>(n));
+  SmokeSolver<Dim> sim(scene, SmokeParams{});  // only to build the solid mask
+  const PoissonLevel<Dim> A = build_fine_level<Dim>(sim.grid().n, sim.grid().solid);
+  std::vector<double> b = A.vector(), x = A.vector();
+  for (std::ptrdiff_t c = 0; c < A.size; ++c)
+    if (A.diag[c] > 0) b[c] = Rng(2, {static_cast<std::uint64_t>(c)}).uniform(-1.0, 1.0);
+  for (auto _ : state) {
+    if (one_pass) {
+      A.gauss_seidel_sweep(b, x, 0, 1.0);
+    } else {
+      A.gauss_seidel_colour(b, x, 0, 1.0);
+      A.gauss_seidel_colour(b, x, 1, 1.0);
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["cells"] = static_cast<double>(A.unknowns);
+}
+void BM_GaussSeidelSweep2D(benchmark::State& s) { sweep_benchmark<2>(s); }
+void BM_GaussSeidelSweep3D(benchmark::State& s) { sweep_benchmark<3>(s); }
+BENCHMARK(BM_GaussSeidelSweep2D)->ArgsProduct({{256, 1024}, {1, 2}, {0, 1}})->ArgNames({"n", "threads", "one_pass"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GaussSeidelSweep3D)->ArgsProduct({{64, 128}, {1, 2}, {0, 1}})->ArgNames({"n", "threads", "one_pass"})->Unit(benchmark::kMicrosecond);
+
 template <int Dim>
 void poisson_benchmark(benchmark::State& state, const std::string& solver, int smoothing = 2) {
   ThreadScope threads(1);

@@ -54,6 +54,27 @@ void parallel_for_dynamic(std::ptrdiff_t n, F&& f) {
   for (std::ptrdiff_t i = 0; i < n; ++i) f(i);
 }
 
+// [0, n) split into one contiguous chunk per thread (thread t of T gets [n·t/T, n·(t+1)/T)):
+// before(lo, hi) on every chunk, a barrier, then after(lo, hi) on the same chunks, in one
+// parallel region (a barrier costs less than the second fork/join that two loops would open).
+// With one thread, before(0, n) then after(0, n).
+template <class Before, class After>
+void parallel_chunks_two_phase(std::ptrdiff_t n, Before&& before, After&& after) {
+  if (single_threaded()) {
+    before(std::ptrdiff_t{0}, n);
+    after(std::ptrdiff_t{0}, n);
+    return;
+  }
+#pragma omp parallel
+  {
+    const std::ptrdiff_t t = omp_get_thread_num(), threads = omp_get_num_threads();
+    const std::ptrdiff_t lo = n * t / threads, hi = n * (t + 1) / threads;
+    before(lo, hi);
+#pragma omp barrier
+    after(lo, hi);
+  }
+}
+
 inline constexpr std::ptrdiff_t kReductionBlock = 4096;
 
 // Sum of f(i) over [0, n) with a thread-count-independent association order.

@@ -117,6 +117,64 @@ TEST(Poisson, UnitLinkStencilEqualsTheWeightedOne) {
   EXPECT_GT(moved, 1e-3);  // the sweeps did something
 }
 
+// The one-pass sweeps (layer_wavefront) are the two half sweeps bit for bit, on the unit and
+// the weighted stencil, plain and over-relaxed, from zero, in both colour orders, on 1 and 2
+// threads. The levels have more than kParallelCells cells, so two threads take the barrier
+// path, and solids at the ends of the threads' chunks of layers.
+template <int Dim>
+void expect_one_pass_sweeps_equal_half_sweeps(const PoissonLevel<Dim>& unit) {
+  ASSERT_TRUE(unit.unit_links);
+  ASSERT_GE(unit.size, kParallelCells);
+  PoissonLevel<Dim> weighted = unit;
+  weighted.unit_links = false;
+  const std::vector<double> b = random_rhs(unit, 7), x0 = random_rhs(unit, 8);
+  for (const PoissonLevel<Dim>* A : {&unit, static_cast<const PoissonLevel<Dim>*>(&weighted)}) {
+    for (double omega : {1.0, 1.7})
+      for (int first : {0, 1}) {
+        std::vector<double> two = x0;
+        for (int k = 0; k < 2; ++k) {
+          A->gauss_seidel_colour(b, two, first, omega);
+          A->gauss_seidel_colour(b, two, 1 - first, omega);
+        }
+        for (int threads : {1, 2}) {
+          ThreadScope scope(threads);
+          std::vector<double> one = x0;
+          for (int k = 0; k < 2; ++k) A->gauss_seidel_sweep(b, one, first, omega);
+          EXPECT_EQ(one, two) << "unit " << A->unit_links << " omega " << omega << " first " << first << " threads "
+                              << threads;
+        }
+      }
+    std::vector<double> two(static_cast<std::size_t>(A->size), 123.0);  // stale values: never read
+    for (std::ptrdiff_t c = 0; c < A->size; ++c)
+      if (A->diag[c] <= 0) two[c] = 0.0;
+    const std::vector<double> stale = two;
+    A->gauss_seidel_red_from_zero(b, two);
+    A->gauss_seidel_colour(b, two, 1, 1.0);
+    for (int threads : {1, 2}) {
+      ThreadScope scope(threads);
+      std::vector<double> one = stale;
+      A->gauss_seidel_sweep_from_zero(b, one);
+      EXPECT_EQ(one, two) << "from zero, unit " << A->unit_links << " threads " << threads;
+    }
+  }
+}
+
+TEST(Poisson, OnePassSweepsEqualTwoHalfSweeps3D) {
+  MacGrid<3> g({40, 30, 20}, 1.0);  // two chunks of 10 planes
+  test::add_cube(g);
+  for (std::ptrdiff_t id = 0; id < g.cell_count(); ++id) {
+    const IVec<3> c = g.density.coord(id);
+    if (c[2] == 9 && c[0] >= 5 && c[0] < 30) g.solid[static_cast<std::size_t>(id)] = 1;  // a plate at a chunk end
+  }
+  expect_one_pass_sweeps_equal_half_sweeps<3>(build_fine_level<3>(g.n, g.solid));
+}
+
+TEST(Poisson, OnePassSweepsEqualTwoHalfSweeps2D) {
+  MacGrid<2> g({150, 100}, 1.0);  // two chunks of 50 rows; the plate at row 50
+  test::add_plate(g);
+  expect_one_pass_sweeps_equal_half_sweeps<2>(build_fine_level<2>(g.n, g.solid));
+}
+
 TEST(Poisson, AllSolversAgreeWithEigen2D) {
   const PoissonLevel<2> A = plate_system(24, 20);
   const std::vector<double> b = random_rhs(A, 11);

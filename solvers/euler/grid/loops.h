@@ -27,6 +27,38 @@ void maybe_parallel_for(std::ptrdiff_t n, std::ptrdiff_t work, F&& f) {
   }
 }
 
+// first(L) on every layer L of [0, layers), and second(L) on every layer once first has run on
+// L − 1, L and L + 1: the two half sweeps of a red–black Gauss–Seidel sweep, whose second colour
+// on a layer reads the first colour of that layer and of the two beside it. One pass, second
+// lagging a layer behind first, so a layer is still in cache when its second half comes; on
+// several threads each chunk of layers leaves its two end layers, whose neighbours another
+// thread updates, until after a barrier. Each call's work is the same as in two separate
+// passes, so the results are the same bits.
+template <class First, class Second>
+void layer_wavefront(std::ptrdiff_t layers, std::ptrdiff_t work, First&& first, Second&& second) {
+  if (layers <= 0) return;
+  if (work < kParallelCells || single_threaded()) {
+    for (std::ptrdiff_t L = 0; L < layers; ++L) {
+      first(L);
+      if (L > 0) second(L - 1);
+    }
+    second(layers - 1);
+    return;
+  }
+  parallel_chunks_two_phase(
+      layers,
+      [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+        for (std::ptrdiff_t L = lo; L < hi; ++L) {
+          first(L);
+          if (L - 1 > lo) second(L - 1);  // L − 2 ≥ lo: its three first halves are this thread's
+        }
+      },
+      [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+        if (hi > lo) second(lo);
+        if (hi - 1 > lo) second(hi - 1);
+      });
+}
+
 // Reductions of f(i) over [0, n) in one fixed association, for any thread count: blocks of
 // kReductionBlock indices combined in order; inside a block, index i goes to partial result
 // i mod kSumLanes (in index order) and the partials are combined pairwise, ((p0 ∘ p1) ∘ (p2 ∘

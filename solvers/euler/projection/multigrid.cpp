@@ -85,10 +85,7 @@ template <int Dim>
 void Multigrid<Dim>::smooth(int l, const std::vector<double>& b, std::vector<double>& x, bool forward,
                             int sweeps) const {
   const PoissonLevel<Dim>& A = level(l);
-  for (int s = 0; s < sweeps; ++s) {
-    A.gauss_seidel_colour(b, x, forward ? 0 : 1, 1.0);
-    A.gauss_seidel_colour(b, x, forward ? 1 : 0, 1.0);
-  }
+  for (int s = 0; s < sweeps; ++s) A.gauss_seidel_sweep(b, x, forward ? 0 : 1, 1.0);
 }
 
 // The prolongation weights of one fine cell: per axis (own, other) coarse padded offsets and
@@ -392,8 +389,7 @@ void Multigrid<Dim>::cycle(int l, const std::vector<double>& b, std::vector<doub
   }
   // Pre-smoothing from x = 0 (the first red half sweep needs no zeroed x, see
   // gauss_seidel_red_from_zero): identical to zeroing x and sweeping.
-  A.gauss_seidel_red_from_zero(b, x);
-  A.gauss_seidel_colour(b, x, 1, 1.0);
+  A.gauss_seidel_sweep_from_zero(b, x);
   smooth(l, b, x, true, smoothing_ - 1);
   restrict_residual(l, b, x, b_[static_cast<std::size_t>(l + 1)]);
   cycle(l + 1, b_[static_cast<std::size_t>(l + 1)], x_[static_cast<std::size_t>(l + 1)]);

@@ -222,41 +222,80 @@ struct PoissonLevel {
       });
     });
   }
+  // Rows of one layer: the rows with the same coordinate on the last axis (a plane in 3D, a
+  // row in 2D). Rows are numbered with axis 1 fastest, so layer L holds rows
+  // [L·rows_per_layer(), (L + 1)·rows_per_layer()).
+  std::ptrdiff_t layers() const { return n[Dim - 1]; }
+  std::ptrdiff_t rows_per_layer() const { return rows() / n[Dim - 1]; }
+
   // One (over-)relaxed Gauss–Seidel half sweep on the cells of one colour ((i+j+k) mod 2).
   void gauss_seidel_colour(const std::vector<double>& b, std::vector<double>& x, int colour, double omega) const {
-    double* xp = x.data();
-    const double* bp = b.data();
-    const bool plain = omega == 1.0;
-    std::ptrdiff_t strides[Dim];
-    for (int a = 0; a < Dim; ++a) strides[a] = stride[a];
     with_stencil([&](const auto& st) {
-      for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
-        const std::ptrdiff_t first = (colour + row_parity[static_cast<std::size_t>(r)]) & 1;
-        if (plain && std::is_same_v<std::decay_t<decltype(st)>, UnitStencil>) {
-          unit_gauss_seidel_row<Dim>(xp, bp, inv_diag.data(), base + first, base + n[0], strides);
-        } else if (plain) {
-          for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = st.inv_diag(c) * (bp[c] + st.sum(xp, c));
-        } else {
-          for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) {
-            const double gs = st.inv_diag(c) * (bp[c] + st.sum(xp, c));
-            xp[c] = xp[c] + omega * (gs - xp[c]);
-          }
-        }
-      });
+      for_rows([&](std::ptrdiff_t r, std::ptrdiff_t) { gauss_seidel_rows(st, b.data(), x.data(), colour, omega, r, r + 1); });
+    });
+  }
+  // One Gauss–Seidel sweep: the colour `first` on every cell, then the other colour, in one
+  // pass over the layers (layer_wavefront). The same bits as gauss_seidel_colour(first)
+  // followed by gauss_seidel_colour(1 − first): a cell of the second colour reads only
+  // first-colour values (and its own), final once its layer and the two beside it have had
+  // the first half; the first half of a layer reads second-colour values of layers whose
+  // second half has not run yet.
+  void gauss_seidel_sweep(const std::vector<double>& b, std::vector<double>& x, int first, double omega) const {
+    const std::ptrdiff_t per = rows_per_layer();
+    with_stencil([&](const auto& st) {
+      layer_wavefront(
+          layers(), size,
+          [&](std::ptrdiff_t L) { gauss_seidel_rows(st, b.data(), x.data(), first, omega, L * per, (L + 1) * per); },
+          [&](std::ptrdiff_t L) { gauss_seidel_rows(st, b.data(), x.data(), 1 - first, omega, L * per, (L + 1) * per); });
     });
   }
   // The first red half sweep from x = 0: red cells only see black neighbours, which are 0, so
   // x_red = D⁻¹ b. Writes every red interior cell; with the black half sweep that follows,
   // x is fully defined without zeroing it first.
   void gauss_seidel_red_from_zero(const std::vector<double>& b, std::vector<double>& x) const {
-    double* xp = x.data();
-    const double* bp = b.data();
     with_stencil([&](const auto& st) {
-      for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
-        const std::ptrdiff_t first = row_parity[static_cast<std::size_t>(r)] & 1;
-        for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = st.inv_diag(c) * bp[c];
-      });
+      for_rows([&](std::ptrdiff_t r, std::ptrdiff_t) { red_from_zero_rows(st, b.data(), x.data(), r, r + 1); });
     });
+  }
+  // gauss_seidel_red_from_zero, then the black half sweep, in one pass (as gauss_seidel_sweep).
+  void gauss_seidel_sweep_from_zero(const std::vector<double>& b, std::vector<double>& x) const {
+    const std::ptrdiff_t per = rows_per_layer();
+    with_stencil([&](const auto& st) {
+      layer_wavefront(
+          layers(), size, [&](std::ptrdiff_t L) { red_from_zero_rows(st, b.data(), x.data(), L * per, (L + 1) * per); },
+          [&](std::ptrdiff_t L) { gauss_seidel_rows(st, b.data(), x.data(), 1, 1.0, L * per, (L + 1) * per); });
+    });
+  }
+  // The half sweep of one colour on rows [r0, r1).
+  template <class St>
+  void gauss_seidel_rows(const St& st, const double* bp, double* xp, int colour, double omega, std::ptrdiff_t r0,
+                         std::ptrdiff_t r1) const {
+    const bool plain = omega == 1.0;
+    std::ptrdiff_t strides[Dim];
+    for (int a = 0; a < Dim; ++a) strides[a] = stride[a];
+    for (std::ptrdiff_t r = r0; r < r1; ++r) {
+      const std::ptrdiff_t base = row_base[static_cast<std::size_t>(r)];
+      const std::ptrdiff_t first = (colour + row_parity[static_cast<std::size_t>(r)]) & 1;
+      if (plain && std::is_same_v<St, UnitStencil>) {
+        unit_gauss_seidel_row<Dim>(xp, bp, inv_diag.data(), base + first, base + n[0], strides);
+      } else if (plain) {
+        for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = st.inv_diag(c) * (bp[c] + st.sum(xp, c));
+      } else {
+        for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) {
+          const double gs = st.inv_diag(c) * (bp[c] + st.sum(xp, c));
+          xp[c] = xp[c] + omega * (gs - xp[c]);
+        }
+      }
+    }
+  }
+  // x_red = D⁻¹ b on rows [r0, r1).
+  template <class St>
+  void red_from_zero_rows(const St& st, const double* bp, double* xp, std::ptrdiff_t r0, std::ptrdiff_t r1) const {
+    for (std::ptrdiff_t r = r0; r < r1; ++r) {
+      const std::ptrdiff_t base = row_base[static_cast<std::size_t>(r)];
+      const std::ptrdiff_t first = row_parity[static_cast<std::size_t>(r)] & 1;
+      for (std::ptrdiff_t c = base + first; c < base + n[0]; c += 2) xp[c] = st.inv_diag(c) * bp[c];
+    }
   }
   // Removes the mean of v over each connected region (projects onto the range of A) and
   // returns the largest change |before − after| over the cells with an equation (diag > 0).

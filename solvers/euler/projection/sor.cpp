@@ -1,7 +1,7 @@
 // Red–black Gauss–Seidel (ω = 1) and successive over-relaxation (ω = 2/(1 + sin(π/N)), the
 // optimum for the model problem on N cells per axis). One iteration = a red and a black
-// half sweep; each colour is updated in parallel (its cells are independent), so results
-// do not depend on the thread count. The residual is checked every 10 iterations (every
+// half sweep, in one pass over memory (PoissonLevel::gauss_seidel_sweep); the cells of a
+// colour are independent, so results do not depend on the thread count. The residual is checked every 10 iterations (every
 // iteration when a monitor is attached), so the reported count is a multiple of 10.
 #include <cmath>
 #include <numbers>
@@ -31,8 +31,7 @@ class RedBlackSor final : public PoissonSolver<Dim> {
     const int check = monitor ? 1 : 10;
     if (relative_residual(A, b, x) <= tol_) { s.converged = true; }
     while (!s.converged && s.iterations < max_it_) {
-      A.gauss_seidel_colour(b, x, 0, omega_);
-      A.gauss_seidel_colour(b, x, 1, omega_);
+      A.gauss_seidel_sweep(b, x, 0, omega_);
       ++s.iterations;
       if (s.iterations % check == 0 || s.iterations == max_it_) {
         const double rel = relative_residual(A, b, x);
