@@ -13,7 +13,8 @@ for b in build/bin/lumiflow-bench-*; do
   name=$(basename "$b")
   echo "== $name" >&2
   "$b" --benchmark_out="bench/results/$name.json" --benchmark_out_format=json \
-       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true "$@"
+       --benchmark_repetitions=3 --benchmark_enable_random_interleaving=true \
+       --benchmark_report_aggregates_only=true "$@"
 done
 if ((save)); then
   dir=bench/baselines/$(scripts/machine-id.sh)

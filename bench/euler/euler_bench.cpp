@@ -40,7 +40,10 @@ void BM_Step2D(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
   step_benchmark<2>(state, IVec<2>{n, n});
 }
-BENCHMARK(BM_Step2D)->ArgsProduct({{1, 2}, {100, 128, 256}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
+// The plume grows as it steps, and later steps cost more (the smoke box grows): a fixed
+// number of steps after the same 30, so that 1 and 2 threads time the same steps.
+BENCHMARK(BM_Step2D)->ArgsProduct({{1, 2}, {100, 128}})->ArgNames({"threads", "n"})->Iterations(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Step2D)->ArgsProduct({{1, 2}, {256}})->ArgNames({"threads", "n"})->Iterations(100)->Unit(benchmark::kMillisecond);
 
 // The small 2D grids with their loops forced parallel (serial_cells = 0), which is what the
 // default serial_cells of 2D avoids: compare with BM_Step2D/threads:1.
@@ -48,14 +51,15 @@ void BM_Step2DForcedParallel(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
   step_benchmark<2>(state, IVec<2>{n, n}, 0);
 }
-BENCHMARK(BM_Step2DForcedParallel)->ArgsProduct({{2}, {100, 128}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Step2DForcedParallel)->ArgsProduct({{2}, {100, 128}})->ArgNames({"threads", "n"})->Iterations(200)->Unit(benchmark::kMillisecond);
 
 void BM_Step3D(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
   if (n == 36) step_benchmark<3>(state, IVec<3>{12, 36, 36});  // the seed's 3D grid
   else step_benchmark<3>(state, IVec<3>(n));
 }
-BENCHMARK(BM_Step3D)->ArgsProduct({{1, 2}, {36, 64}})->ArgNames({"threads", "n"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Step3D)->ArgsProduct({{1, 2}, {36}})->ArgNames({"threads", "n"})->Iterations(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Step3D)->ArgsProduct({{1, 2}, {64}})->ArgNames({"threads", "n"})->Iterations(20)->Unit(benchmark::kMillisecond);
 
 // Each skip of SmokeParams::skips on and off, one thread, 3D 48³ plume after 30 steps:
 // range(0) 0 α = β = 0 (no buoyancy, T unused) with the buoyancy and temperature skips on,

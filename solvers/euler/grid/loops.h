@@ -27,6 +27,24 @@ void maybe_parallel_for(std::ptrdiff_t n, std::ptrdiff_t work, F&& f) {
   }
 }
 
+// to = from and v = value for whole grid vectors, in blocks of kReductionBlock on the threads
+// (a 64³ vector is 2.3 MB: a serial copy would leave the other core idle for a tenth of a ms).
+inline void copy_vector(const std::vector<double>& from, std::vector<double>& to) {
+  to.resize(from.size());
+  const auto n = static_cast<std::ptrdiff_t>(from.size());
+  maybe_parallel_for((n + kReductionBlock - 1) / kReductionBlock, n, [&](std::ptrdiff_t b) {
+    const std::ptrdiff_t lo = b * kReductionBlock, hi = std::min(n, lo + kReductionBlock);
+    std::copy(from.begin() + lo, from.begin() + hi, to.begin() + lo);
+  });
+}
+inline void fill_vector(std::vector<double>& v, double value) {
+  const auto n = static_cast<std::ptrdiff_t>(v.size());
+  maybe_parallel_for((n + kReductionBlock - 1) / kReductionBlock, n, [&](std::ptrdiff_t b) {
+    const std::ptrdiff_t lo = b * kReductionBlock, hi = std::min(n, lo + kReductionBlock);
+    std::fill(v.begin() + lo, v.begin() + hi, value);
+  });
+}
+
 // first(L) on every layer L of [0, layers), and second(L) on every layer once first has run on
 // L − 1, L and L + 1: the two half sweeps of a red–black Gauss–Seidel sweep, whose second colour
 // on a layer reads the first colour of that layer and of the two beside it. One pass, second

@@ -28,7 +28,7 @@ PoissonStats pcg(const PoissonLevel<Dim>& A, const std::vector<double>& b, std::
   if (rel <= tol) s.converged = true;
   if (!s.converged) {
     precondition(w.r, w.z);
-    w.d = w.z;
+    copy_vector(w.z, w.d);
     double rz = dot(w.r, w.z);
     const std::ptrdiff_t n = A.size;
     while (s.iterations < max_it) {

@@ -43,7 +43,7 @@ ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho)
     s.mean_divergence = A.remove_null_space(b_) / std::abs(scale);
   }
   // 2. solve A p = b from p = 0 (no warm start: every solver gets the same problem)
-  std::fill(p_.begin(), p_.end(), 0.0);
+  fill_vector(p_, 0.0);
   s.poisson = solver_->solve(A, b_, p_);
   // 3. velocity update on faces between two fluid cells, eq. (15)-(16)
   const double k = dt / (rho * g.h);

@@ -1,5 +1,6 @@
 #include "euler/smoke/smoke_solver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -196,11 +197,27 @@ void SmokeSolver<Dim>::advect_scalars() {
   for (int a = 0; a < Dim; ++a) scalar_cells_ *= std::max(0, box.hi[a] - box.lo[a]);
   // Density and temperature share their departure points: one back-trace for both.
   const bool temp = p_.beta != 0 || !p_.skips.temperature;
-  // Samples outside the box keep their values: the destinations start as copies, unless the
-  // box covers every sample and the advection overwrites them all.
-  const bool whole = box.lo == IVec<Dim>(0) && box.hi == grid_.n;
+  // Samples outside the box keep their values: they are copied into the destinations, row by
+  // row in parallel, and the advection writes the box.
   auto prepare = [&](Field<Dim>& scratch, const Field<Dim>& src) {
-    if (!whole || scratch.data.size() != src.data.size()) scratch = src;
+    if (scratch.data.size() != src.data.size()) {
+      scratch = src;
+      return;
+    }
+    const int nx = src.size[0];
+    maybe_parallel_for(src.count() / nx, src.count(), [&](std::ptrdiff_t r) {
+      const IVec<Dim> c = src.coord(r * nx);
+      bool in_box = true;
+      for (int a = 1; a < Dim; ++a) in_box = in_box && c[a] >= box.lo[a] && c[a] < box.hi[a];
+      const double* from = src.data.data() + r * nx;
+      double* to = scratch.data.data() + r * nx;
+      if (!in_box) {
+        std::copy(from, from + nx, to);
+      } else {
+        std::copy(from, from + box.lo[0], to);
+        std::copy(from + box.hi[0], from + nx, to + box.hi[0]);
+      }
+    });
   };
   prepare(scratch_, grid_.density);
   if (temp) prepare(scratch_t_, grid_.temperature);
