@@ -4,6 +4,9 @@
 //   build/bin/lumiflow-bench-euler --benchmark_filter=Step      (steps, 1 and 2 threads)
 //   build/bin/lumiflow-bench-euler --benchmark_filter=Poisson   (solves)
 #include <benchmark/benchmark.h>
+#include <sched.h>
+
+#include <string>
 
 #include "core/parallel.h"
 #include "core/rng.h"
@@ -15,8 +18,8 @@ using namespace lumiflow;
 using namespace lumiflow::euler;
 
 template <int Dim>
-void step_benchmark(benchmark::State& state, IVec<Dim> n, long long serial_cells = -1) {
-  ThreadScope threads(static_cast<int>(state.range(0)));
+void step_benchmark(benchmark::State& state, IVec<Dim> n, int threads, long long serial_cells = -1) {
+  ThreadScope scope(threads);
   SmokeParams p;  // mgpcg to 1e-6, seed parameters
   p.serial_cells = serial_cells;
   SmokeSolver<Dim> s(seed_scene<Dim>(n), p);
@@ -38,7 +41,7 @@ void step_benchmark(benchmark::State& state, IVec<Dim> n, long long serial_cells
 
 void BM_Step2D(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
-  step_benchmark<2>(state, IVec<2>{n, n});
+  step_benchmark<2>(state, IVec<2>{n, n}, static_cast<int>(state.range(0)));
 }
 // The plume grows as it steps, and later steps cost more (the smoke box grows): a fixed
 // number of steps after the same 30, so that 1 and 2 threads time the same steps.
@@ -49,17 +52,56 @@ BENCHMARK(BM_Step2D)->ArgsProduct({{1, 2}, {256}})->ArgNames({"threads", "n"})->
 // default serial_cells of 2D avoids: compare with BM_Step2D/threads:1.
 void BM_Step2DForcedParallel(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
-  step_benchmark<2>(state, IVec<2>{n, n}, 0);
+  step_benchmark<2>(state, IVec<2>{n, n}, static_cast<int>(state.range(0)), 0);
 }
 BENCHMARK(BM_Step2DForcedParallel)->ArgsProduct({{2}, {100, 128}})->ArgNames({"threads", "n"})->Iterations(200)->Unit(benchmark::kMillisecond);
 
 void BM_Step3D(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
-  if (n == 36) step_benchmark<3>(state, IVec<3>{12, 36, 36});  // the seed's 3D grid
-  else step_benchmark<3>(state, IVec<3>(n));
+  const int threads = static_cast<int>(state.range(0));
+  if (n == 36) step_benchmark<3>(state, IVec<3>{12, 36, 36}, threads);  // the seed's 3D grid
+  else step_benchmark<3>(state, IVec<3>(n), threads);
 }
 BENCHMARK(BM_Step3D)->ArgsProduct({{1, 2}, {36}})->ArgNames({"threads", "n"})->Iterations(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step3D)->ArgsProduct({{1, 2}, {64}})->ArgNames({"threads", "n"})->Iterations(20)->Unit(benchmark::kMillisecond);
+
+// The 64³ step on one thread pinned to CPU range(0). The two cores of a virtual machine need
+// not run at the same speed (the host's other work can slow one), and with a static split the
+// two threads wait for the slower core: t₂ ≥ t_slow/2, so against the fast core two threads
+// give at most 2·t_fast/t_slow. Linux only; skipped where the CPU is not available.
+class PinnedToCpu {
+ public:
+  explicit PinnedToCpu(int cpu) {
+    ok_ = sched_getaffinity(0, sizeof previous_, &previous_) == 0;
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    ok_ = ok_ && sched_setaffinity(0, sizeof one, &one) == 0;
+  }
+  ~PinnedToCpu() {
+    if (ok_) sched_setaffinity(0, sizeof previous_, &previous_);
+  }
+  PinnedToCpu(const PinnedToCpu&) = delete;
+  PinnedToCpu& operator=(const PinnedToCpu&) = delete;
+  bool ok() const { return ok_; }
+
+ private:
+  cpu_set_t previous_;
+  bool ok_ = false;
+};
+
+void BM_Step3DOnCpu(benchmark::State& state) {
+  // One thread opens no OpenMP region (core/parallel.h), so no worker thread is created while
+  // pinned (a new thread would inherit the one-CPU mask).
+  PinnedToCpu pin(static_cast<int>(state.range(0)));
+  if (!pin.ok()) {
+    state.SkipWithError("CPU not available");
+    return;
+  }
+  state.SetLabel("1 thread on CPU " + std::to_string(state.range(0)));
+  step_benchmark<3>(state, IVec<3>(64), 1);
+}
+BENCHMARK(BM_Step3DOnCpu)->ArgsProduct({{0, 1}})->ArgNames({"cpu"})->Iterations(20)->Unit(benchmark::kMillisecond);
 
 // Each skip of SmokeParams::skips on and off, one thread, 3D 48³ plume after 30 steps:
 // range(0) 0 α = β = 0 (no buoyancy, T unused) with the buoyancy and temperature skips on,
