@@ -1,7 +1,7 @@
 // Grid smoke: step time (and time per phase) of the plume on the seed's scenes and larger
 // ones, and Poisson solve time to ‖r‖/‖b‖ ≤ 1e-6. Iteration counts are deterministic counters.
 //
-//   build/bin/lumiflow-bench-euler --benchmark_filter=Step      (steps, 1 and 2 threads)
+//   build/bin/lumiflow-bench-euler --benchmark_filter=Step      (steps, 1 and 2 threads, 1 per CPU)
 //   build/bin/lumiflow-bench-euler --benchmark_filter=Poisson   (solves)
 #include <benchmark/benchmark.h>
 #include <sched.h>

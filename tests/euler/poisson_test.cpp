@@ -118,9 +118,12 @@ TEST(Poisson, UnitLinkStencilEqualsTheWeightedOne) {
 }
 
 // The one-pass sweeps (layer_wavefront) are the two half sweeps bit for bit, on the unit and
-// the weighted stencil, plain and over-relaxed, from zero, in both colour orders, on 1 and 2
-// threads. The levels have more than kParallelCells cells, so two threads take the barrier
-// path, and solids at the ends of the threads' chunks of layers.
+// the weighted stencil, plain and over-relaxed, from zero, in both colour orders, on 1, 2, 3
+// and 5 threads (chunks of one or two layers, and empty ones on the 3-layer level). The levels
+// have more than kParallelCells cells, so several threads take the barrier path, and solids at
+// the ends of the threads' chunks of layers.
+constexpr int kThreadCounts[] = {1, 2, 3, 5};
+
 template <int Dim>
 void expect_one_pass_sweeps_equal_half_sweeps(const PoissonLevel<Dim>& unit) {
   ASSERT_TRUE(unit.unit_links);
@@ -136,7 +139,7 @@ void expect_one_pass_sweeps_equal_half_sweeps(const PoissonLevel<Dim>& unit) {
           A->gauss_seidel_colour(b, two, first, omega);
           A->gauss_seidel_colour(b, two, 1 - first, omega);
         }
-        for (int threads : {1, 2}) {
+        for (int threads : kThreadCounts) {
           ThreadScope scope(threads);
           std::vector<double> one = x0;
           for (int k = 0; k < 2; ++k) A->gauss_seidel_sweep(b, one, first, omega);
@@ -150,7 +153,7 @@ void expect_one_pass_sweeps_equal_half_sweeps(const PoissonLevel<Dim>& unit) {
     const std::vector<double> stale = two;
     A->gauss_seidel_red_from_zero(b, two);
     A->gauss_seidel_colour(b, two, 1, 1.0);
-    for (int threads : {1, 2}) {
+    for (int threads : kThreadCounts) {
       ThreadScope scope(threads);
       std::vector<double> one = stale;
       A->gauss_seidel_sweep_from_zero(b, one);
@@ -166,6 +169,12 @@ TEST(Poisson, OnePassSweepsEqualTwoHalfSweeps3D) {
     const IVec<3> c = g.density.coord(id);
     if (c[2] == 9 && c[0] >= 5 && c[0] < 30) g.solid[static_cast<std::size_t>(id)] = 1;  // a plate at a chunk end
   }
+  expect_one_pass_sweeps_equal_half_sweeps<3>(build_fine_level<3>(g.n, g.solid));
+}
+
+TEST(Poisson, OnePassSweepsEqualTwoHalfSweepsOnThreeLayers) {
+  MacGrid<3> g({64, 64, 3}, 1.0);
+  test::add_cube(g);
   expect_one_pass_sweeps_equal_half_sweeps<3>(build_fine_level<3>(g.n, g.solid));
 }
 

@@ -1,8 +1,9 @@
 // Red–black Gauss–Seidel (ω = 1) and successive over-relaxation (ω = 2/(1 + sin(π/N)), the
 // optimum for the model problem on N cells per axis). One iteration = a red and a black
 // half sweep, in one pass over memory (PoissonLevel::gauss_seidel_sweep); the cells of a
-// colour are independent, so results do not depend on the thread count. The residual is checked every 10 iterations (every
-// iteration when a monitor is attached), so the reported count is a multiple of 10.
+// colour are independent, so results do not depend on the thread count. The residual is
+// checked every 10 iterations (every iteration when a monitor is attached), so the reported
+// count is a multiple of 10.
 #include <cmath>
 #include <numbers>
 

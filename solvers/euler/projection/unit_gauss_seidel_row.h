@@ -9,7 +9,9 @@
 // with the operations of PoissonLevel::UnitStencil in the same order and no fused
 // multiply-add, so the result is the scalar sweep's bit for bit. Only the four updated cells
 // are stored; the other lanes of the loads are read and dropped. (64³: 0.20 → 0.16 ms per
-// half sweep.)
+// half sweep.) The dropped lanes are cells of the colour being updated, which at the edge of a
+// thread's rows or layers the other thread may be writing at that moment: a formal data race
+// that ThreadSanitizer reports, on values that are never used (aligned 8-byte loads on x86).
 #pragma once
 #include <cstddef>
 #include <cstring>

@@ -199,11 +199,13 @@ void SmokeSolver<Dim>::advect_scalars() {
   const bool temp = p_.beta != 0 || !p_.skips.temperature;
   // Samples outside the box keep their values: they are copied into the destinations, row by
   // row in parallel, and the advection writes the box.
+  const bool whole = box.lo == IVec<Dim>(0) && box.hi == grid_.n;
   auto prepare = [&](Field<Dim>& scratch, const Field<Dim>& src) {
     if (scratch.data.size() != src.data.size()) {
       scratch = src;
       return;
     }
+    if (whole) return;  // the advection writes every sample
     const int nx = src.size[0];
     maybe_parallel_for(src.count() / nx, src.count(), [&](std::ptrdiff_t r) {
       const IVec<Dim> c = src.coord(r * nx);
