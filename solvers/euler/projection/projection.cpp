@@ -18,8 +18,13 @@ void Projection<Dim>::rebuild(const MacGrid<Dim>& grid) {
 }
 
 template <int Dim>
-ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho) {
+void Projection<Dim>::prepare(const MacGrid<Dim>& g) {
   if (!built_ || !(n_ == g.n) || mask_ != g.solid) rebuild(g);
+}
+
+template <int Dim>
+ProjectionStats Projection<Dim>::project(MacGrid<Dim>& g, double dt, double rho) {
+  prepare(g);
   ProjectionStats s;
   const PoissonLevel<Dim>& A = A_;
   // 1. right-hand side, eq. (12)-(13)

@@ -40,6 +40,10 @@ class Projection {
   explicit Projection(ProjectionParams params) : params_(std::move(params)) {}
 
   ProjectionStats project(MacGrid<Dim>& grid, double dt, double rho);
+  // Builds the Poisson system for the grid's solid mask and the solver's setup (multigrid
+  // hierarchy, preconditioner) unless they are built for it already. project() calls it; a
+  // solver calls it once before its first step, so that step times hold no setup.
+  void prepare(const MacGrid<Dim>& grid);
 
   const PoissonLevel<Dim>& system() const { return A_; }
   // Pressure of the last solve at cell c (0 in solids).

@@ -66,6 +66,7 @@ SmokeSolver<Dim>::SmokeSolver(const Scene<Dim>& scene, const SmokeParams& params
         const IVec<Dim> f = grid_.vel[a].coord(id);
         if (f[a] > 0 && f[a] < grid_.n[a] && grid_.boundary_face(a, f)) solid_faces_[a].push_back(id);
       }
+  projection_.prepare(grid_);  // the Poisson system and its multigrid: setup, not step time
 }
 
 template <int Dim>
