@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <thread>
+#include <vector>
 
 #include "core/rng.h"
 
@@ -41,6 +45,39 @@ TEST(Parallel, ParallelForVisitsEveryIndexOnce) {
   parallel_for(static_cast<std::ptrdiff_t>(hits.size()), [&](std::ptrdiff_t i) { hits[static_cast<std::size_t>(i)]++; });
   for (int h : hits) ASSERT_EQ(h, 1);
   EXPECT_EQ(parallel_max<double>(100, [](std::ptrdiff_t i) { return double((i * 37) % 100); }, -1.0), 99.0);
+}
+
+// Both phases see the same chunks, which cover [0, n) once between them (empty ones when
+// there are more threads than indices), and no after() starts before every before() is done.
+TEST(Parallel, TwoPhaseChunksCoverTheRangeAndWaitForEachOther) {
+  for (int threads : {1, 2, 3, 5})
+    for (std::ptrdiff_t n : {0, 1, 3, 1000}) {
+      ThreadScope scope(threads);
+      std::vector<int> before_hits(static_cast<std::size_t>(n), 0), after_hits(before_hits);
+      std::atomic<int> chunks{0}, early{0};
+      parallel_chunks_two_phase(
+          n,
+          [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+            for (std::ptrdiff_t i = lo; i < hi; ++i) before_hits[static_cast<std::size_t>(i)]++;
+            // The first chunk finishes late: without the barrier the others' after() would
+            // start before it.
+            if (lo == 0 && threads > 1) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            chunks++;
+          },
+          [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+            if (chunks.load() != threads) early++;  // a before() still to come
+            for (std::ptrdiff_t i = lo; i < hi; ++i) {
+              const auto k = static_cast<std::size_t>(i);
+              after_hits[k] += 1 + before_hits[k];
+            }
+          });
+      EXPECT_EQ(chunks.load(), threads) << "one chunk per thread";
+      EXPECT_EQ(early.load(), 0) << threads << " threads, n = " << n;
+      for (std::ptrdiff_t i = 0; i < n; ++i) {
+        ASSERT_EQ(before_hits[static_cast<std::size_t>(i)], 1);
+        ASSERT_EQ(after_hits[static_cast<std::size_t>(i)], 2);  // after() once, on its before()'s index
+      }
+    }
 }
 
 }  // namespace
