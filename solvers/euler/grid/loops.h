@@ -27,20 +27,25 @@ void maybe_parallel_for(std::ptrdiff_t n, std::ptrdiff_t work, F&& f) {
   }
 }
 
-// to = from and v = value for whole grid vectors, in blocks of kReductionBlock on the threads
-// (a 64³ vector is 2.3 MB: a serial copy would leave the other core idle for a tenth of a ms).
+// f(lo, hi) on the blocks [lo, hi) of kReductionBlock indices of [0, n), on the threads.
+template <class F>
+void for_each_block(std::ptrdiff_t n, F&& f) {
+  maybe_parallel_for((n + kReductionBlock - 1) / kReductionBlock, n, [&](std::ptrdiff_t b) {
+    const std::ptrdiff_t lo = b * kReductionBlock;
+    f(lo, std::min(n, lo + kReductionBlock));
+  });
+}
+
+// to = from and v = value for whole grid vectors, block by block on the threads (a 64³ vector
+// is 2.3 MB: a serial copy would leave the other core idle for a tenth of a ms).
 inline void copy_vector(const std::vector<double>& from, std::vector<double>& to) {
   to.resize(from.size());
-  const auto n = static_cast<std::ptrdiff_t>(from.size());
-  maybe_parallel_for((n + kReductionBlock - 1) / kReductionBlock, n, [&](std::ptrdiff_t b) {
-    const std::ptrdiff_t lo = b * kReductionBlock, hi = std::min(n, lo + kReductionBlock);
+  for_each_block(static_cast<std::ptrdiff_t>(from.size()), [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
     std::copy(from.begin() + lo, from.begin() + hi, to.begin() + lo);
   });
 }
 inline void fill_vector(std::vector<double>& v, double value) {
-  const auto n = static_cast<std::ptrdiff_t>(v.size());
-  maybe_parallel_for((n + kReductionBlock - 1) / kReductionBlock, n, [&](std::ptrdiff_t b) {
-    const std::ptrdiff_t lo = b * kReductionBlock, hi = std::min(n, lo + kReductionBlock);
+  for_each_block(static_cast<std::ptrdiff_t>(v.size()), [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
     std::fill(v.begin() + lo, v.begin() + hi, value);
   });
 }

@@ -251,7 +251,8 @@ struct PoissonLevel {
   }
   // The first red half sweep from x = 0: red cells only see black neighbours, which are 0, so
   // x_red = D⁻¹ b. Writes every red interior cell; with the black half sweep that follows,
-  // x is fully defined without zeroing it first.
+  // x is fully defined without zeroing it first. The solvers use the one-pass
+  // gauss_seidel_sweep_from_zero below; this half sweep is what the tests compare it with.
   void gauss_seidel_red_from_zero(const std::vector<double>& b, std::vector<double>& x) const {
     with_stencil([&](const auto& st) {
       for_rows([&](std::ptrdiff_t r, std::ptrdiff_t) { red_from_zero_rows(st, b.data(), x.data(), r, r + 1); });
