@@ -1,7 +1,8 @@
 // lumiflow: runs declarative experiments, checks goldens, plans cluster runs.
 //
 //   lumiflow run SPEC... [--scale quick|full] [--out DIR] [--threads N] [--force] [--case LABEL]
-//   lumiflow validate SPEC...
+//   lumiflow validate SPEC... [--scale quick|full]
+//   lumiflow verify [--out DIR]
 //   lumiflow list [--solvers]
 //   lumiflow golden check|update [SPEC...] [--force]
 //   lumiflow plan SPEC [--scale quick|full] [--out DIR]
@@ -15,6 +16,7 @@
 #include <iostream>
 
 #include "app/register_solvers.h"
+#include "core/atomic_file.h"
 #include "harness/build_info.h"
 #include "harness/golden.h"
 #include "harness/runner.h"
@@ -44,7 +46,8 @@ std::vector<fs::path> shipped_specs(const fs::path& root) {
   return out;
 }
 
-// Each argument is a spec file or a directory of them.
+// Each argument is a spec file or a directory of them; a directory without any is an error,
+// so that a mistyped path never "succeeds" by running nothing.
 std::vector<fs::path> expand_spec_args(const std::vector<std::string>& args) {
   std::vector<fs::path> out;
   for (const auto& a : args) {
@@ -53,14 +56,23 @@ std::vector<fs::path> expand_spec_args(const std::vector<std::string>& args) {
       if (more.empty())
         for (const auto& f : fs::directory_iterator(a))
           if (f.path().extension() == ".json") more.push_back(f.path());
+      if (more.empty())
+        throw SpecError(a, "", "expected a spec file or a directory with spec files (<family>/<name>.json), "
+                               "but the directory has none");
       std::sort(more.begin(), more.end());
       out.insert(out.end(), more.begin(), more.end());
     } else {
+      if (const std::string problem = regular_file_problem(a); !problem.empty())
+        throw SpecError(a, "", "expected a spec file, but it " + problem);
       out.emplace_back(a);
     }
   }
   return out;
 }
+
+// The number of threads a case may ask for: far beyond the cores only slows a run down, and
+// OpenMP aborts the process when it cannot create them (about 1,000 here).
+constexpr int kMaxThreads = 256;
 
 std::string version_string() {
   const BuildInfo& b = build_info();
@@ -80,7 +92,7 @@ int cmd_golden(const std::string& action, const std::vector<std::string>& spec_a
                const fs::path& golden_root, const SolverRegistry& registry, const fs::path& experiments_dir) {
   const auto specs = spec_args.empty() ? shipped_specs(experiments_dir) : expand_spec_args(spec_args);
   options.scale = "quick";  // goldens are defined at the quick scale
-  const auto loaded = load_experiments(specs, options.scale, registry);
+  const auto loaded = load_experiments(specs, options.scale, registry, options.limits);
   // Only the cases that the goldens cover are run.
   std::vector<LoadedExperiment> covered;
   for (const auto& l : loaded) {
@@ -102,7 +114,16 @@ int cmd_golden(const std::string& action, const std::vector<std::string>& spec_a
     for (const auto& c : l.cases) {
       const fs::path dir = case_directory(options, e, c);
       if (!case_is_complete(dir)) continue;  // its failure is already counted
-      const GoldenReport report = check_golden(e, c, dir, golden_root);
+      GoldenReport report;
+      try {
+        report = check_golden(e, c, dir, golden_root);
+      } catch (const std::exception& err) {
+        // One unreadable record or result fails its case; the other cases are still checked.
+        std::cout << fmt::format("FAIL {}/{}: {}\n", e.name, c.label, err.what());
+        ++failures;
+        ++checked;
+        continue;
+      }
       ++checked;
       if (action == "update") {
         if (report.pass()) continue;
@@ -127,6 +148,35 @@ int cmd_golden(const std::string& action, const std::vector<std::string>& spec_a
   return failures ? 1 : 0;
 }
 
+// Every case directory of a run store: complete (its files match DONE), tampered, or
+// incomplete. Exit 1 when any is tampered.
+int cmd_verify(const fs::path& store) {
+  if (!fs::is_directory(store)) throw SpecError(store, "", "expected a run store directory, but it does not exist");
+  int complete = 0, tampered = 0, incomplete = 0;
+  std::vector<fs::path> dirs;
+  for (const auto& experiment : fs::directory_iterator(store)) {
+    if (!experiment.is_directory()) continue;
+    for (const auto& c : fs::directory_iterator(experiment.path()))
+      if (c.is_directory() && c.path().filename().string().front() != '.') dirs.push_back(c.path());
+  }
+  std::sort(dirs.begin(), dirs.end());
+  for (const auto& d : dirs) {
+    switch (case_state(d)) {
+      case CaseState::Complete: ++complete; break;
+      case CaseState::Tampered:
+        ++tampered;
+        std::cout << "TAMPERED   " << d.string() << " (a file differs from its SHA-256 in DONE)\n";
+        break;
+      case CaseState::Incomplete:
+        ++incomplete;
+        std::cout << "incomplete " << d.string() << "\n";
+        break;
+    }
+  }
+  std::cout << fmt::format("{} complete, {} tampered, {} incomplete\n", complete, tampered, incomplete);
+  return tampered ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -142,11 +192,21 @@ int main(int argc, char** argv) {
   bool list_solvers = false;
   std::string golden_action;
 
+  double max_memory_gb = 0;  // 0: the default limit
+  const std::string default_memory = format_bytes(default_max_memory_bytes());
+  auto add_memory_option = [&](CLI::App* sub) {
+    sub->add_option("--max-memory", max_memory_gb,
+                    "refuse cases whose estimated memory exceeds this many GB (default: 80 % of physical memory, " +
+                        default_memory + ")")
+        ->check(CLI::PositiveNumber);
+  };
   auto add_run_options = [&](CLI::App* sub, bool with_scale) {
     if (with_scale) sub->add_option("--scale", options.scale, "quick (tests, main job) or full")->check(CLI::IsMember({"quick", "full"}));
     sub->add_option("--out", options.out_dir, "run store directory")->capture_default_str();
-    sub->add_option("--threads", options.threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    sub->add_option("--threads", options.threads, "worker threads (0: all cores)")
+        ->check(CLI::Range(0, kMaxThreads).description("0 (all cores) to " + std::to_string(kMaxThreads)));
     sub->add_flag("--quiet", options.quiet, "no progress on stderr");
+    add_memory_option(sub);
   };
 
   auto* run = app.add_subcommand("run", "run experiments (each case is skipped when already complete)");
@@ -155,9 +215,16 @@ int main(int argc, char** argv) {
   run->add_flag("--force", options.force, "recompute complete cases");
   run->add_option("--case", only_case, "run only the case with this label");
 
-  auto* validate = app.add_subcommand("validate", "check spec files and every case's parameters; run nothing");
+  auto* validate = app.add_subcommand(
+      "validate", "check spec files, every case's parameters, scenes and memory estimates at both scales; run nothing");
   validate->add_option("specs", specs, "experiment spec files or directories")->required();
-  validate->add_option("--scale", options.scale, "scale to expand")->check(CLI::IsMember({"quick", "full"}));
+  std::string validate_scale;
+  validate->add_option("--scale", validate_scale, "only this scale (default: quick and full)")
+      ->check(CLI::IsMember({"quick", "full"}));
+  add_memory_option(validate);
+
+  auto* verify = app.add_subcommand("verify", "check every case of a run store against the SHA-256 of its files");
+  verify->add_option("--out", options.out_dir, "run store directory")->capture_default_str();
 
   auto* list = app.add_subcommand("list", "the shipped experiments and what each reproduces");
   list->add_flag("--solvers", list_solvers, "list the registered solvers instead");
@@ -185,9 +252,14 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (options.out_dir.empty()) {
+      std::cerr << "error: --out: expected a run store directory, got an empty path\n";
+      return 2;
+    }
+    if (max_memory_gb > 0) options.limits.max_memory_bytes = max_memory_gb * 1e9;
     const SolverRegistry registry = make_registry();
     if (run->parsed()) {
-      const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry);
+      const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry, options.limits);
       if (!only_case.empty()) {
         bool found = false;
         for (const auto& l : loaded)
@@ -203,11 +275,17 @@ int main(int argc, char** argv) {
       return s.failed ? 1 : 0;
     }
     if (validate->parsed()) {
-      const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry);
-      for (const auto& l : loaded)
-        std::cout << fmt::format("ok {} ({} case(s) at the {} scale)\n", l.experiment.file.string(), l.cases.size(), options.scale);
+      const auto files = expand_spec_args(specs);
+      const std::vector<std::string> scales =
+          validate_scale.empty() ? std::vector<std::string>{"quick", "full"} : std::vector<std::string>{validate_scale};
+      for (const auto& scale : scales) {
+        const auto loaded = load_experiments(files, scale, registry, options.limits);
+        for (const auto& l : loaded)
+          std::cout << fmt::format("ok {} ({} case(s) at the {} scale)\n", l.experiment.file.string(), l.cases.size(), scale);
+      }
       return 0;
     }
+    if (verify->parsed()) return cmd_verify(options.out_dir);
     if (list->parsed()) {
       if (list_solvers) {
         for (const auto* s : registry.all())
@@ -223,7 +301,7 @@ int main(int argc, char** argv) {
     }
     if (golden->parsed()) return cmd_golden(golden_action, specs, options, golden_root, registry, experiments_dir);
     if (plan->parsed()) {
-      const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry);
+      const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry, options.limits);
       for (const auto& l : loaded)
         for (const auto& c : l.cases)
           std::cout << fmt::format("{} run {} --scale {} --out {} --case {} --threads 1 --quiet\n", shell_quote(argv[0]),

@@ -4,12 +4,14 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <ctime>
 
 #include "core/atomic_file.h"
 #include "core/blowup.h"
 #include "core/parallel.h"
+#include "core/sha256.h"
 #include "harness/build_info.h"
 
 namespace lumiflow::harness {
@@ -20,20 +22,37 @@ fs::path case_directory(const RunOptions& options, const Experiment& e, const Ca
   return options.out_dir / e.name / c.id;
 }
 
-bool case_is_complete(const fs::path& dir) {
+CaseState case_state(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::is_regular_file(dir / "DONE", ec)) return false;
+  if (!fs::is_regular_file(dir / "DONE", ec)) return CaseState::Incomplete;
   try {
     const Json done = Json::parse(read_file(dir / "DONE"));
-    for (const auto& f : done.at("files"))
-      if (!fs::is_regular_file(dir / f.get<std::string>(), ec)) return false;
-    return true;
+    const Json& sha = done.at("sha256");
+    for (const auto& f : done.at("files")) {
+      const std::string name = f.get<std::string>();
+      if (!fs::is_regular_file(dir / name, ec)) return CaseState::Incomplete;
+      if (sha256_hex(read_file(dir / name)) != sha.at(name).get<std::string>()) return CaseState::Tampered;
+    }
+    return CaseState::Complete;
   } catch (const std::exception&) {
-    return false;
+    return CaseState::Incomplete;  // an unreadable DONE, or one written before outputs were hashed
   }
 }
 
-Json read_metrics(const fs::path& case_dir) { return Json::parse(read_file(case_dir / "metrics.json")); }
+bool case_is_complete(const fs::path& dir) { return case_state(dir) == CaseState::Complete; }
+
+Json read_metrics(const fs::path& case_dir) {
+  const fs::path file = case_dir / "metrics.json";
+  Json metrics;
+  try {
+    metrics = parse_json_file(file);
+  } catch (const SpecError& e) {
+    throw std::runtime_error(std::string(e.what()) + " (a result file; rerun the case with --force)");
+  }
+  if (!metrics.is_object())
+    throw std::runtime_error(file.string() + ": expected an object of metrics (a result file; rerun the case with --force)");
+  return metrics;
+}
 
 namespace {
 
@@ -52,18 +71,39 @@ double process_cpu_seconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-// Removes staging directories left by runs that were killed (their process is gone).
-void remove_stale_staging(const fs::path& experiment_dir, const std::string& case_id) {
-  std::error_code ec;
-  if (!fs::is_directory(experiment_dir, ec)) return;
-  const std::string prefix = ".staging-" + case_id + "-";
-  for (const auto& entry : fs::directory_iterator(experiment_dir, ec)) {
-    const std::string name = entry.path().filename().string();
+}  // namespace
+
+// The pid that a ".staging-<id>-<pid>" or ".old-<id>-<pid>" directory name ends with, or 0.
+pid_t leftover_owner(const std::string& name) {
+  for (const std::string prefix : {".staging-", ".old-"}) {
     if (name.rfind(prefix, 0) != 0) continue;
-    const pid_t pid = static_cast<pid_t>(std::stol(name.substr(prefix.size())));
-    if (pid != ::getpid() && ::kill(pid, 0) != 0) fs::remove_all(entry.path(), ec);
+    const auto dash = name.rfind('-');
+    if (dash == std::string::npos || dash < prefix.size()) return 0;
+    const std::string digits = name.substr(dash + 1);
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return 0;
+    return static_cast<pid_t>(std::stol(digits));
   }
+  return 0;
 }
+
+int remove_leftovers(const fs::path& experiment_dir) {
+  std::error_code ec;
+  int removed = 0;
+  if (!fs::is_directory(experiment_dir, ec)) return 0;
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(experiment_dir, ec)) {
+    const pid_t pid = leftover_owner(entry.path().filename().string());
+    // Only this machine's processes can be asked; a process that is gone left it behind.
+    if (pid > 0 && pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) stale.push_back(entry.path());
+  }
+  for (const auto& p : stale) {
+    fs::remove_all(p, ec);
+    removed += !ec;
+  }
+  return removed;
+}
+
+namespace {
 
 Json display_name(Display d) {
   switch (d) {
@@ -126,15 +166,17 @@ CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& re
                     Progress& progress, int index, int total) {
   CaseResult result;
   result.dir = case_directory(options, e, c);
-  if (!options.force && case_is_complete(result.dir)) {
+  const CaseState state = case_state(result.dir);
+  if (!options.force && state == CaseState::Complete) {
     result.status = CaseStatus::Skipped;
     result.message = "complete, skipped";
     return result;
   }
+  std::string recompute_reason;
+  if (state == CaseState::Tampered) recompute_reason = " (recomputed: a file differed from its recorded SHA-256)";
   const SolverInfo* solver = registry.find(e.solver);
   const fs::path experiment_dir = result.dir.parent_path();
   fs::create_directories(experiment_dir);
-  remove_stale_staging(experiment_dir, c.id);
   const fs::path staging = experiment_dir / fmt::format(".staging-{}-{}", c.id, ::getpid());
   std::error_code ec;
   fs::remove_all(staging, ec);
@@ -190,18 +232,24 @@ CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& re
         {"wall_seconds", result.wall_seconds},
         {"cpu_seconds", cpu},
         {"images", images},
+        {"warnings", outputs.warnings()},
         {"build", provenance_json()},
     };
     write_file_atomic(staging / "manifest.json", manifest.dump(2) + "\n");
     files.push_back("manifest.json");
-    write_file_atomic(staging / "DONE", Json{{"case_id", c.id}, {"files", files}}.dump() + "\n");
+    // DONE, written last, lists every file with its SHA-256, so a result edited afterwards
+    // is noticed (and recomputed) instead of being taken as complete.
+    Json sha = Json::object();
+    for (const auto& f : files) sha[f] = sha256_hex(read_file(staging / f));
+    write_file_atomic(staging / "DONE", Json{{"case_id", c.id}, {"files", files}, {"sha256", sha}}.dump() + "\n");
 
     // Swap the finished case into place; an older complete case is removed only afterwards.
     const fs::path old = experiment_dir / fmt::format(".old-{}-{}", c.id, ::getpid());
     if (fs::exists(result.dir)) fs::rename(result.dir, old, ec);
     fs::rename(staging, result.dir, ec);
     result.status = CaseStatus::Computed;
-    result.message = fmt::format("computed in {:.2f} s", result.wall_seconds);
+    result.message = fmt::format("computed in {:.2f} s", result.wall_seconds) + recompute_reason;
+    result.warnings = outputs.warnings();
     if (ec) {
       // Another run (e.g. a parallel ctest) finished the same case first: same id, same
       // bits, so its complete case stands and this copy is dropped.

@@ -16,7 +16,8 @@ struct LoadedExperiment {
 
 // Throws SpecError on the first bad spec, before anything runs.
 std::vector<LoadedExperiment> load_experiments(const std::vector<std::filesystem::path>& specs,
-                                               const std::string& scale, const SolverRegistry& registry);
+                                               const std::string& scale, const SolverRegistry& registry,
+                                               const CaseLimits& limits = CaseLimits{});
 
 struct RunSummary {
   int computed = 0, skipped = 0, failed = 0;

@@ -41,6 +41,10 @@ class CaseOutputs {
   // A Monte Carlo image with the per-pixel variance of its mean, for statistical goldens.
   void image_with_variance(const std::string& name, Image mean, Image variance_of_mean,
                            Display display = Display::Linear);
+  // Something the user should know that does not stop the case (an importer dropping an
+  // unsupported light, a degenerate triangle skipped): printed in the run log and recorded
+  // in the manifest under "warnings".
+  void warning(std::string text) { warnings_.push_back(std::move(text)); }
 
   struct ImageEntry {
     Image image;
@@ -51,6 +55,7 @@ class CaseOutputs {
   const std::map<std::string, double>& timings() const { return timings_; }
   const std::map<std::string, Series>& all_series() const { return series_; }
   const std::map<std::string, ImageEntry>& images() const { return images_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   static void check_name(const std::string& name);
@@ -58,6 +63,7 @@ class CaseOutputs {
   std::map<std::string, double> timings_;
   std::map<std::string, Series> series_;
   std::map<std::string, ImageEntry> images_;
+  std::vector<std::string> warnings_;
 };
 
 struct CaseContext {

@@ -7,10 +7,14 @@
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/json_file.h"
 #include "core/sha256.h"
 
 namespace lumiflow::harness {
@@ -20,31 +24,33 @@ std::string_view embedded_schema(std::string_view name);  // generated (cmake/Em
 namespace fs = std::filesystem;
 
 SpecError::SpecError(const fs::path& file, const std::string& pointer, const std::string& message)
-    : std::runtime_error(file.string() + ": " + (pointer.empty() ? "/" : pointer) + ": " + message),
+    : std::runtime_error(file.string() + ": " + (pointer.empty() ? "" : pointer + ": ") + message),
       pointer_(pointer) {}
 
 Json parse_json_file(const fs::path& file) {
-  std::string text;
   try {
-    text = read_file(file);
-  } catch (const std::exception&) {
-    throw SpecError(file, "", "cannot read the file");
-  }
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // Turn the byte offset into a line and column for the message.
-    std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
-    }
-    std::string what = e.what();
-    const auto pos = what.find("syntax error");
-    throw SpecError(file, "", fmt::format("invalid JSON at line {}, column {}: {}", line, col,
-                                          pos == std::string::npos ? what : what.substr(pos)));
+    return load_json_file(file);
+  } catch (const ParamError& e) {
+    throw SpecError(file, e.pointer(), e.message());
   }
 }
 
+void check_string_lengths(const Json& node, const fs::path& file, const std::string& pointer) {
+  if (node.is_string()) {
+    if (node.get_ref<const std::string&>().size() > kMaxSpecStringLength)
+      throw SpecError(file, pointer, fmt::format("expected a string of at most {} characters, got one of {}",
+                                                 kMaxSpecStringLength, node.get_ref<const std::string&>().size()));
+  } else if (node.is_object()) {
+    for (const auto& [key, value] : node.items()) {
+      if (key.size() > kMaxSpecStringLength)
+        throw SpecError(file, pointer, fmt::format("expected keys of at most {} characters, got one of {}",
+                                                   kMaxSpecStringLength, key.size()));
+      check_string_lengths(value, file, pointer + "/" + key);
+    }
+  } else if (node.is_array()) {
+    for (std::size_t i = 0; i < node.size(); ++i) check_string_lengths(node[i], file, pointer + "/" + std::to_string(i));
+  }
+}
 
 namespace {
 
@@ -188,8 +194,11 @@ Experiment load_experiment(const fs::path& file) {
   Experiment e;
   e.file = file;
   e.raw = parse_json_file(file);
+  // Long strings are refused before the schema's patterns see them: std::regex recurses
+  // once per character and overflows the stack on a 30,000-character name.
+  check_string_lengths(e.raw, file, "");
   validate_against_schema(e.raw, "experiment.schema.json", file);
-  e.file_sha256 = sha256_hex(read_file(file));
+  e.file_sha256 = sha256_hex(read_file(file, kMaxJsonFileBytes));
   e.name = e.raw["name"].get<std::string>();
   if (e.name != file.stem().string())
     throw SpecError(file, "/name", fmt::format("expected the file's base name \"{}\", got \"{}\"", file.stem().string(), e.name));
@@ -243,7 +252,64 @@ struct OriginMap {
 
 }  // namespace
 
-std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, const SolverRegistry& registry) {
+double default_max_memory_bytes() {
+  const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES));
+  const double page_size = static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  return pages > 0 && page_size > 0 ? 0.8 * pages * page_size : 8e9;
+}
+
+std::string format_bytes(double bytes) {
+  if (bytes >= 1e9) return fmt::format("{:.1f} GB", bytes / 1e9);
+  if (bytes >= 1e6) return fmt::format("{:.1f} MB", bytes / 1e6);
+  return fmt::format("{:.0f} kB", bytes / 1e3);
+}
+
+namespace {
+
+// The number of cases of a sweep, or an error naming the axis at which it passes the limit
+// (a product of 64 two-value axes must not wrap to 0 cases).
+template <class Axes>
+std::size_t count_cases(const Experiment& e, const Axes& order, const CaseLimits& limits) {
+  std::size_t total = 1;
+  for (const auto* axis : order) {
+    if (!axis->values.is_array() || axis->values.empty())
+      throw SpecError(e.file, axis->origin, "expected a non-empty array of values, got " + describe_json(axis->values));
+    if (total > limits.max_cases / axis->values.size())
+      throw SpecError(e.file, axis->origin,
+                      fmt::format("the sweep has more than {} cases with this axis (the limit of one experiment)",
+                                  limits.max_cases));
+    total *= axis->values.size();
+  }
+  return total;
+}
+
+// Refuses a case whose estimated memory passes the limit, naming the parameter that drives
+// the largest part of it.
+void check_memory(const Experiment& e, const Case& c, const MemoryEstimate& estimate, const CaseLimits& limits,
+                  const OriginMap& origins) {
+  const double total = estimate.total();
+  if (!(total > limits.max_memory_bytes)) return;
+  const MemoryEstimate::Item& big = *estimate.largest();
+  const std::string message =
+      fmt::format("this case would need about {} ({} {}), over the memory limit of {} (--max-memory) (case {})",
+                  format_bytes(total), format_bytes(big.bytes), big.what, format_bytes(limits.max_memory_bytes),
+                  c.label);
+  if (!big.file.empty()) throw SpecError(big.file, big.pointer, message);
+  throw SpecError(e.file, origins.resolve(big.pointer), message);
+}
+
+// Shortens a label that would make error lines and directory listings unreadable: the
+// first part stays readable, a hash of the whole keeps it unique.
+std::string bounded_label(const std::string& label) {
+  constexpr std::size_t kMaxLabel = 120;
+  if (label.size() <= kMaxLabel) return label;
+  return label.substr(0, kMaxLabel - 17) + "~" + sha256_hex(label).substr(0, 16);
+}
+
+}  // namespace
+
+std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, const SolverRegistry& registry,
+                               const CaseLimits& limits) {
   if (scale != "quick" && scale != "full") throw SpecError(e.file, "/scales", "unknown scale \"" + scale + "\" (quick or full)");
   const SolverInfo* solver = registry.find(e.solver);
   if (!solver) {
@@ -274,14 +340,12 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
     axes[key] = Axis{key, values, "/scales/" + scale + "/sweep/" + key};
 
   std::vector<const Axis*> order;
-  std::size_t total = 1;
-  for (const auto& [key, axis] : axes) {
-    order.push_back(&axis);
-    total *= axis.values.size();
-  }
+  for (const auto& [key, axis] : axes) order.push_back(&axis);
+  const std::size_t total = count_cases(e, order, limits);
 
   std::vector<Case> cases;
   cases.reserve(total);
+  std::map<std::string, Json> labels;  // label -> the sweep values that gave it
   std::vector<std::size_t> index(order.size(), 0);
   for (std::size_t n = 0; n < total; ++n) {
     Case c;
@@ -296,17 +360,33 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
       case_origins.by_params_pointer[dotted_to_pointer(axis.key)] = axis.origin + "/" + std::to_string(index[a]);
       label += (label.empty() ? "" : "_") + axis.key + "=" + value_label(value);
     }
-    c.label = label.empty() ? "default" : label;
+    c.label = bounded_label(label.empty() ? "default" : label);
+    if (auto [it, fresh] = labels.emplace(c.label, c.sweep_values); !fresh)
+      throw SpecError(e.file, "/sweep",
+                      fmt::format("expected sweep values with distinct case labels, but {} and {} both give \"{}\"",
+                                  describe_json(it->second), describe_json(c.sweep_values), c.label));
 
-    // Validate by reading with the solver's own parameter reader.
+    // Validate by reading with the solver's own parameter reader; it also estimates the
+    // case's memory, which is checked before anything is allocated.
     try {
       ParamReader reader(c.params, "", e.file.parent_path());
       solver->validate(reader);
-      c.dependencies = reader.dependencies();
+      check_memory(e, c, reader.memory_estimate(), limits, case_origins);
+      for (const auto& dep : reader.dependencies())
+        if (std::find(c.dependencies.begin(), c.dependencies.end(), dep) == c.dependencies.end())
+          c.dependencies.push_back(dep);
     } catch (const ParamError& err) {
+      if (!err.file().empty() && err.file() != e.file)
+        throw SpecError(err.file(), err.pointer(), err.message() + " (read for " + e.file.string() + ", case " + c.label + ")");
       throw SpecError(e.file, case_origins.resolve(err.pointer()), err.message() + " (case " + c.label + ")");
     }
-    for (const auto& dep : c.dependencies) c.dependency_sha256.push_back(sha256_hex(read_file(dep)));
+    for (const auto& dep : c.dependencies) {
+      try {
+        c.dependency_sha256.push_back(sha256_hex(read_file(dep)));
+      } catch (const std::exception& err) {
+        throw SpecError(e.file, "/params", std::string(err.what()) + " (an input file of case " + c.label + ")");
+      }
+    }
 
     // Case id: hash of the canonical typed configuration and the solver version.
     Json canonical = {{"solver", e.solver},        {"solver_version", solver->version},

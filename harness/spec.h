@@ -52,10 +52,21 @@ struct Case {
 // Throws SpecError. Checks the JSON syntax, the schema, and that "name" matches the file.
 Experiment load_experiment(const std::filesystem::path& file);
 
-// The cases at a scale ("quick" or "full"), each validated by the solver's reader.
-// Throws SpecError naming the spec path a bad value came from.
+// What one experiment may ask for. A case whose parameters' memory estimate exceeds
+// max_memory_bytes is refused before it runs, as is a sweep of more than max_cases cases.
+double default_max_memory_bytes();  // 80 % of the machine's physical memory
+struct CaseLimits {
+  double max_memory_bytes = default_max_memory_bytes();
+  std::size_t max_cases = 100000;
+};
+std::string format_bytes(double bytes);  // "4.7 GB"
+
+// The cases at a scale ("quick" or "full"), each validated by the solver's reader (which
+// also estimates its memory: see ParamReader::estimate_memory). Labels are unique: two
+// sweep values that would give one label are an error. Throws SpecError naming the spec
+// path a bad value came from (or the scene file, for a value read from one).
 std::vector<Case> expand_cases(const Experiment& experiment, const std::string& scale,
-                               const SolverRegistry& registry);
+                               const SolverRegistry& registry, const CaseLimits& limits = CaseLimits{});
 
 // Validates a JSON document against one of the embedded schemas ("experiment.schema.json",
 // "golden.schema.json"); throws SpecError with the first violations.
@@ -65,8 +76,14 @@ void validate_against_schema(const Json& document, const std::string& schema_nam
 void validate_against_schema(const Json& document, const Json& schema, const std::string& schema_name,
                              const std::filesystem::path& file);
 
-// Parses a JSON file; throws SpecError with the line and column of a syntax error.
+// Parses a JSON file (bounded in size and nesting, see core/json_file.h); throws SpecError
+// with the line and column of a syntax error.
 Json parse_json_file(const std::filesystem::path& file);
+
+// Strings and keys of a spec are at most this long (names, labels, descriptions, paths).
+inline constexpr std::size_t kMaxSpecStringLength = 4096;
+// Throws SpecError at the first string or key of `node` longer than kMaxSpecStringLength.
+void check_string_lengths(const Json& node, const std::filesystem::path& file, const std::string& pointer = "");
 
 // Sets a dotted key ("roulette.q") inside an object, creating intermediate objects.
 void set_dotted(Json& object, const std::string& dotted_key, const Json& value);

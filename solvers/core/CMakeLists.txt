@@ -3,6 +3,7 @@ add_library(lumiflow_core
   atomic_file.cpp
   csv.cpp
   image.cpp
+  json_file.cpp
   param_reader.cpp
   sha256.cpp)
 target_include_directories(lumiflow_core PUBLIC ${PROJECT_SOURCE_DIR}/solvers)

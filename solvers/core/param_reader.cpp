@@ -1,5 +1,7 @@
 #include "core/param_reader.h"
 
+#include "core/atomic_file.h"
+
 namespace lumiflow {
 
 std::string describe_json(const Json& value) {
@@ -12,7 +14,8 @@ ParamReader::ParamReader(const Json& object, std::string pointer, std::filesyste
     : object_(&object),
       pointer_(std::move(pointer)),
       base_dir_(std::move(base_dir)),
-      dependencies_(std::make_shared<std::vector<std::filesystem::path>>()) {
+      dependencies_(std::make_shared<std::vector<std::filesystem::path>>()),
+      memory_(std::make_shared<MemoryEstimate>()) {
   if (!object.is_object())
     throw ParamError(pointer_.empty() ? "/" : pointer_, "expected an object, got " + describe_json(object));
 }
@@ -38,17 +41,19 @@ const Json* ParamReader::find(const std::string& key) {
 void ParamReader::check(const std::string& key, bool ok, const std::string& expected) const {
   if (ok) return;
   auto it = object_->find(key);
-  throw ParamError(pointer_of(key),
+  throw fail(pointer_of(key),
                    "expected " + expected + (it != object_->end() ? ", got " + describe_json(*it) : ""));
 }
 
 ParamReader ParamReader::child(const std::string& key) const {
   known_.insert(key);
   auto it = object_->find(key);
-  if (it == object_->end()) throw ParamError(pointer_of(key), "required object is missing");
+  if (it == object_->end()) throw fail(pointer_of(key), "required object is missing");
   read_.insert(key);
+  if (!it->is_object()) throw fail(pointer_of(key), "expected an object, got " + describe_json(*it));
   ParamReader r(*it, pointer_of(key), base_dir_);
-  r.dependencies_ = dependencies_;
+  r.share_records_with(*this);
+  r.source_file_ = source_file_;
   return r;
 }
 
@@ -58,10 +63,13 @@ std::vector<ParamReader> ParamReader::children(const std::string& key) const {
   std::vector<ParamReader> out;
   if (it == object_->end()) return out;
   read_.insert(key);
-  if (!it->is_array()) throw ParamError(pointer_of(key), "expected an array of objects, got " + describe_json(*it));
+  if (!it->is_array()) throw fail(pointer_of(key), "expected an array of objects, got " + describe_json(*it));
   for (std::size_t i = 0; i < it->size(); ++i) {
-    ParamReader r((*it)[i], pointer_of(key) + "/" + std::to_string(i), base_dir_);
-    r.dependencies_ = dependencies_;
+    const std::string ptr = pointer_of(key) + "/" + std::to_string(i);
+    if (!(*it)[i].is_object()) throw fail(ptr, "expected an object, got " + describe_json((*it)[i]));
+    ParamReader r((*it)[i], ptr, base_dir_);
+    r.share_records_with(*this);
+    r.source_file_ = source_file_;
     out.push_back(std::move(r));
   }
   return out;
@@ -70,13 +78,15 @@ std::vector<ParamReader> ParamReader::children(const std::string& key) const {
 ParamReader& ParamReader::get_path(const std::string& key, std::filesystem::path& out) {
   const Json* v = find(key);
   if (!v) return *this;
-  if (!v->is_string()) throw ParamError(pointer_of(key), "expected a file path (string), got " + describe_json(*v));
-  std::filesystem::path p = v->get<std::string>();
+  if (!v->is_string()) throw fail(pointer_of(key), "expected a file path (string), got " + describe_json(*v));
+  const std::string text = v->get<std::string>();
+  if (text.empty()) throw fail(pointer_of(key), "expected a file path, got an empty string");
+  if (text.find('\0') != std::string::npos)
+    throw fail(pointer_of(key), "expected a file path, got one with a NUL character");
+  std::filesystem::path p = text;
   if (p.is_relative()) p = base_dir_ / p;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(p, ec))
-    throw ParamError(pointer_of(key), "expected an existing file, but " + p.lexically_normal().string() +
-                                          " does not exist");
+  if (const std::string problem = regular_file_problem(p); !problem.empty())
+    throw fail(pointer_of(key), "expected an existing regular file, but " + p.lexically_normal().string() + " " + problem);
   out = p.lexically_normal();
   dependencies_->push_back(out);
   return *this;
@@ -87,7 +97,7 @@ void ParamReader::finish() const {
     if (read_.count(it.key()) == 0) {
       std::string known;
       for (const auto& k : known_) known += (known.empty() ? "" : ", ") + k;
-      throw ParamError(pointer_of(it.key()),
+      throw fail(pointer_of(it.key()),
                        "unknown key \"" + it.key() + "\"" + (known.empty() ? "" : " (expected one of: " + known + ")"));
     }
   }

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
+#include <utility>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -25,16 +27,45 @@ namespace lumiflow {
 using Json = nlohmann::json;
 
 // A parameter error: where (a JSON pointer relative to the reader root) and what was expected.
+// `file` is set when the value came from a file other than the spec (a scene file), so the
+// message can name that file and the pointer inside it.
 class ParamError : public std::runtime_error {
  public:
-  ParamError(std::string pointer, std::string what)
-      : std::runtime_error(pointer + ": " + what), pointer_(std::move(pointer)), message_(what) {}
+  ParamError(std::string pointer, std::string what, std::filesystem::path file = {})
+      : std::runtime_error((file.empty() ? "" : file.string() + ": ") + pointer + ": " + what),
+        pointer_(std::move(pointer)), message_(std::move(what)), file_(std::move(file)) {}
   const std::string& pointer() const { return pointer_; }
   const std::string& message() const { return message_; }
+  const std::filesystem::path& file() const { return file_; }
 
  private:
   std::string pointer_;
   std::string message_;
+  std::filesystem::path file_;
+};
+
+// What a case will need, estimated from its parameters before anything is allocated: each
+// item is a number of bytes with the parameter that drives it. The harness refuses a case
+// whose total exceeds its memory limit, naming the largest item.
+struct MemoryEstimate {
+  struct Item {
+    std::string pointer;         // the parameter that drives it, as a JSON pointer of the reader
+    std::string what;            // e.g. "the per-pixel sample buffers"
+    double bytes = 0;
+    std::filesystem::path file;  // set when the parameter came from a scene file
+  };
+  std::vector<Item> items;
+  double total() const {
+    double t = 0;
+    for (const auto& i : items) t += i.bytes;
+    return t;
+  }
+  const Item* largest() const {
+    const Item* best = nullptr;
+    for (const auto& i : items)
+      if (!best || i.bytes > best->bytes) best = &i;
+    return best;
+  }
 };
 
 // The member `key` of an object, or an empty object when absent (a reference that stays
@@ -71,11 +102,46 @@ class ParamReader {
   }
   template <class T>
   ParamReader& require(const std::string& key, T& out) {
-    if (!has(key)) throw ParamError(pointer_of(key), "required key is missing");
+    if (!has(key)) throw fail(pointer_of(key), "required key is missing");
     return get(key, out);
+  }
+  // An optional number that must lie in [lo, hi] (a physical or resource limit): the message
+  // names the key and the bounds.
+  template <class T>
+  ParamReader& get_in(const std::string& key, T& out, T lo, T hi) {
+    get(key, out);
+    if (has(key) && !(out >= lo && out <= hi))
+      throw fail(pointer_of(key), "expected " + std::string(std::is_integral_v<T> ? "an integer" : "a number") +
+                                      " in [" + number_text(lo) + ", " + number_text(hi) + "], got " +
+                                      describe_json(object_->at(key)));
+    return *this;
   }
   // Value checks after reading, so the message names the key: r.check("dt", dt > 0, "a positive number").
   void check(const std::string& key, bool ok, const std::string& expected) const;
+
+  // Records `bytes` of the case's peak memory, driven by `key` (see MemoryEstimate).
+  void estimate_memory(const std::string& key, double bytes, std::string what) const {
+    memory_->items.push_back({pointer_of(key), std::move(what), bytes, source_file_});
+  }
+  const MemoryEstimate& memory_estimate() const { return *memory_; }
+
+  // The file this reader's object came from, when it is not the spec (a scene file): errors
+  // then name it. Children inherit it.
+  void set_source_file(std::filesystem::path file) { source_file_ = std::move(file); }
+  const std::filesystem::path& source_file() const { return source_file_; }
+  // A ParamError at `pointer` naming this reader's source file.
+  ParamError fail(const std::string& pointer, const std::string& what) const {
+    return ParamError(pointer, what, source_file_);
+  }
+
+  // Shares the dependency list and the memory estimate of `parent`, so files and sizes read
+  // through this reader (e.g. from a scene file) count for the parent's case.
+  void share_records_with(const ParamReader& parent) {
+    dependencies_ = parent.dependencies_;
+    memory_ = parent.memory_;
+  }
+  // A file read on the case's behalf that no key names directly (a mesh a scene refers to).
+  void add_dependency(const std::filesystem::path& file) const { dependencies_->push_back(file.lexically_normal()); }
 
   // An enum given as a string: names = {{"seed", Variant::Seed}, ...}.
   template <class E>
@@ -90,7 +156,7 @@ class ParamReader {
         return *this;
       }
     }
-    throw ParamError(pointer_of(key), "expected one of " + choices + ", got " + describe_json(*v));
+    throw fail(pointer_of(key), "expected one of " + choices + ", got " + describe_json(*v));
   }
 
   // A nested object, read with its own reader (its unknown keys are checked by its finish()).
@@ -101,7 +167,7 @@ class ParamReader {
   // the case id changes when the file's content changes.
   ParamReader& get_path(const std::string& key, std::filesystem::path& out);
   ParamReader& require_path(const std::string& key, std::filesystem::path& out) {
-    if (!has(key)) throw ParamError(pointer_of(key), "required key is missing");
+    if (!has(key)) throw fail(pointer_of(key), "required key is missing");
     return get_path(key, out);
   }
 
@@ -116,12 +182,19 @@ class ParamReader {
   static std::string escape(const std::string& key);
 
   template <class T>
-  static T convert(const Json& v, const std::string& ptr);
+  T convert(const Json& v, const std::string& ptr) const;
+  template <class T>
+  static std::string number_text(T x) {
+    if constexpr (std::is_integral_v<T>) return std::to_string(x);
+    else return describe_json(Json(x));
+  }
 
   const Json* object_;
   std::string pointer_;
   std::filesystem::path base_dir_;
+  std::filesystem::path source_file_;
   std::shared_ptr<std::vector<std::filesystem::path>> dependencies_;
+  std::shared_ptr<MemoryEstimate> memory_;
   mutable std::set<std::string> read_;   // keys present and read
   mutable std::set<std::string> known_;  // keys asked for, present or not
 };
@@ -134,32 +207,39 @@ template <int N, class T> struct IsVec<Vec<N, T>> : std::true_type {};
 }  // namespace detail
 
 template <class T>
-T ParamReader::convert(const Json& v, const std::string& ptr) {
+T ParamReader::convert(const Json& v, const std::string& ptr) const {
   if constexpr (std::is_same_v<T, bool>) {
-    if (!v.is_boolean()) throw ParamError(ptr, "expected true or false, got " + describe_json(v));
+    if (!v.is_boolean()) throw fail(ptr, "expected true or false, got " + describe_json(v));
     return v.get<bool>();
   } else if constexpr (std::is_integral_v<T>) {
-    if (!v.is_number_integer()) throw ParamError(ptr, "expected an integer, got " + describe_json(v));
+    // Range-checked: a value that does not fit the field is an error, never a wrapped one.
+    if (!v.is_number_integer()) throw fail(ptr, "expected an integer, got " + describe_json(v));
+    const bool fits = v.is_number_unsigned()
+                          ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+                          : std::in_range<T>(v.get<std::int64_t>());
+    if (!fits)
+      throw fail(ptr, "expected an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                          std::to_string(std::numeric_limits<T>::max()) + "], got " + describe_json(v));
     return v.get<T>();
   } else if constexpr (std::is_floating_point_v<T>) {
-    if (!v.is_number()) throw ParamError(ptr, "expected a number, got " + describe_json(v));
+    if (!v.is_number()) throw fail(ptr, "expected a number, got " + describe_json(v));
     const T x = v.get<T>();
-    if (!std::isfinite(x)) throw ParamError(ptr, "expected a finite number, got " + describe_json(v));
+    if (!std::isfinite(x)) throw fail(ptr, "expected a finite number, got " + describe_json(v));
     return x;
   } else if constexpr (std::is_same_v<T, std::string>) {
-    if (!v.is_string()) throw ParamError(ptr, "expected a string, got " + describe_json(v));
+    if (!v.is_string()) throw fail(ptr, "expected a string, got " + describe_json(v));
     return v.get<std::string>();
   } else if constexpr (detail::IsVec<T>::value) {
     constexpr int n = static_cast<int>(std::tuple_size_v<decltype(T::v)>);
     if (!v.is_array() || static_cast<int>(v.size()) != n)
-      throw ParamError(ptr, "expected an array of " + std::to_string(n) + " numbers, got " + describe_json(v));
+      throw fail(ptr, "expected an array of " + std::to_string(n) + " numbers, got " + describe_json(v));
     T out;
     for (int i = 0; i < n; ++i)
       out[i] = convert<std::remove_cvref_t<decltype(out[0])>>(v[static_cast<std::size_t>(i)],
                                                               ptr + "/" + std::to_string(i));
     return out;
   } else if constexpr (detail::IsVector<T>::value) {
-    if (!v.is_array()) throw ParamError(ptr, "expected an array, got " + describe_json(v));
+    if (!v.is_array()) throw fail(ptr, "expected an array, got " + describe_json(v));
     T out;
     for (std::size_t i = 0; i < v.size(); ++i)
       out.push_back(convert<typename T::value_type>(v[i], ptr + "/" + std::to_string(i)));

@@ -107,4 +107,63 @@ TEST(Cli, ListShowsTheShippedFresnelExperiment) {
   EXPECT_NE(r.output.find("fresnel.json"), std::string::npos) << r.output;
 }
 
+
+TEST(Cli, BadArgumentsAreClearErrorsNotCrashes) {
+  const fs::path d = scratch("args");
+  Result r = lumiflow_cli("run " + kFresnel.string() + " --out ''");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--out: expected a run store directory"), std::string::npos) << r.output;
+  r = lumiflow_cli("run " + kFresnel.string() + " --threads 100000 --out " + (d / "r").string());  // crashed in libgomp
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("not in range 0 to 256"), std::string::npos) << r.output;
+  r = lumiflow_cli("run " + kFresnel.string() + " --threads -1");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_LT(r.output.size(), 200u) << r.output;  // no 309-digit bound
+  EXPECT_FALSE(fs::exists(d / "r"));
+  fs::create_directories(d / "empty");
+  r = lumiflow_cli("validate " + (d / "empty").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("the directory has none"), std::string::npos) << r.output;
+  r = lumiflow_cli("validate /dev/zero");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("not a regular file"), std::string::npos) << r.output;
+  r = lumiflow_cli("validate " + (d / "missing.json").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ValidateChecksEveryScale) {
+  const fs::path d = scratch("scales");
+  Json spec = Json::parse(lumiflow::read_file(kFresnel));
+  spec["scales"]["full"]["params"]["samples"] = -5;  // valid at quick, not at full
+  std::ofstream(d / "fresnel.json") << spec.dump();
+  Result r = lumiflow_cli("validate " + (d / "fresnel.json").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("/scales/full/params/samples"), std::string::npos) << r.output;
+  r = lumiflow_cli("validate " + (d / "fresnel.json").string() + " --scale quick");
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST(Cli, MaxMemoryRefusesACaseBeforeItRuns) {
+  const fs::path d = scratch("memory");
+  const Result r = lumiflow_cli("run " + kFresnel.string() + " --max-memory 0.000001 --out " + (d / "r").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("over the memory limit of"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "r"));
+}
+
+TEST(Cli, VerifyFindsATamperedCase) {
+  const fs::path d = scratch("verify");
+  const std::string out = " --out " + (d / "results").string();
+  ASSERT_EQ(lumiflow_cli("run " + kFresnel.string() + out + " --quiet").status, 0);
+  Result r = lumiflow_cli("verify" + out);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("1 complete, 0 tampered"), std::string::npos) << r.output;
+  for (const auto& c : fs::directory_iterator(d / "results" / "fresnel"))
+    std::ofstream(c.path() / "fresnel.csv", std::ios::app) << "0,0,0\n";
+  r = lumiflow_cli("verify" + out);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("TAMPERED"), std::string::npos) << r.output;
+}
+
 }  // namespace

@@ -137,5 +137,63 @@ TEST(RunStore, AKilledRunLeavesNoCaseThatLooksComplete) {
     EXPECT_EQ(e.path().filename().string().find(".staging"), std::string::npos) << e.path();
 }
 
+
+// A pid that is certainly not running: a child that has exited and been reaped.
+pid_t finished_pid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return child;
+}
+
+TEST(RunStore, AResultEditedAfterDoneIsNoticedAndRecomputed) {
+  Fixture f("tampered");
+  f.run();
+  const fs::path d = f.case_dir(0);
+  const std::string original = read_file(d / "metrics.json");
+  EXPECT_EQ(case_state(d), CaseState::Complete);
+  write_file_atomic(d / "metrics.json", "{\"estimate\": 0.25, \"exact\": 0.5}\n");
+  EXPECT_EQ(case_state(d), CaseState::Tampered);
+  std::ostringstream log;
+  const RunSummary s = run_experiments(f.loaded, f.registry, f.options, log);
+  EXPECT_EQ(s.computed, 1);
+  EXPECT_EQ(s.skipped, 1);
+  EXPECT_NE(log.str().find("recomputed: a file differed from its recorded SHA-256"), std::string::npos) << log.str();
+  EXPECT_EQ(read_file(d / "metrics.json"), original);
+  // A DONE written before outputs were hashed (an older store) is not trusted either.
+  write_file_atomic(d / "DONE", "{\"case_id\": \"x\", \"files\": [\"metrics.json\"]}\n");
+  EXPECT_EQ(case_state(d), CaseState::Incomplete);
+}
+
+TEST(RunStore, LeftoversOfKilledRunsAreRemovedOnTheNextRun) {
+  Fixture f("leftovers");
+  f.run();
+  const fs::path experiment = f.case_dir(0).parent_path();
+  const pid_t gone = finished_pid();
+  const fs::path staging = experiment / (".staging-0123456789abcdef-" + std::to_string(gone));
+  const fs::path old = experiment / (".old-0123456789abcdef-" + std::to_string(gone));
+  const fs::path alive = experiment / (".staging-0123456789abcdef-" + std::to_string(getpid()));
+  for (const auto& d : {staging, old, alive}) fs::create_directories(d);
+  write_file_atomic(staging / "DONE", "{}");  // killed after its DONE, before the rename
+  std::ostringstream log;
+  run_experiments(f.loaded, f.registry, f.options, log);
+  EXPECT_FALSE(fs::exists(staging));
+  EXPECT_FALSE(fs::exists(old));
+  EXPECT_TRUE(fs::exists(alive)) << "a running process's directory must stay";
+  EXPECT_NE(log.str().find("removed 2 directories left by killed runs"), std::string::npos) << log.str();
+}
+
+TEST(RunStore, WarningsGoToTheLogAndTheManifest) {
+  Json spec = mc_spec();
+  spec["params"]["warning"] = "2 spot lights dropped";
+  Fixture f("warnings", spec);
+  std::ostringstream log;
+  run_experiments(f.loaded, f.registry, f.options, log);
+  EXPECT_NE(log.str().find("warning: 2 spot lights dropped"), std::string::npos) << log.str();
+  const Json manifest = Json::parse(read_file(f.case_dir(0) / "manifest.json"));
+  EXPECT_EQ(manifest["warnings"], Json::array({"2 spot lights dropped"}));
+}
+
 }  // namespace
 }  // namespace lumiflow::harness

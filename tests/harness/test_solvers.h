@@ -23,10 +23,16 @@ struct McParams {
   int samples = 1000;
   int power = 2;
   int image_size = 8;
+  std::string warning;  // passed to CaseOutputs::warning when not empty
+  std::filesystem::path input;  // an optional input file, read as a dependency
   void read(ParamReader& r) {
-    r.get("samples", samples).get("power", power).get("image_size", image_size);
+    r.get("samples", samples).get("power", power).get("image_size", image_size).get("warning", warning);
+    r.get_path("input", input);
     r.check("samples", samples > 1, "at least 2 samples");
     r.check("power", power >= 0, "a non-negative power");
+    // As if every sample were kept: lets the tests reach the memory limit.
+    r.estimate_memory("samples", 8.0 * samples, "the samples");
+    r.estimate_memory("image_size", 8.0 * image_size * image_size, "the images");
     r.finish();
   }
 };
@@ -57,6 +63,7 @@ inline void run_mc(const McParams& p, harness::CaseContext& ctx) {
   });
   ctx.out.image_with_variance("img", std::move(m), std::move(v));
   ctx.out.timing("total", 0.0);
+  if (!p.warning.empty()) ctx.out.warning(p.warning);
 }
 
 struct GateParams {
