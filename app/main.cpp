@@ -18,6 +18,7 @@
 #include "app/register_solvers.h"
 #include "core/atomic_file.h"
 #include "harness/build_info.h"
+#include "harness/free_cores.h"
 #include "harness/golden.h"
 #include "harness/runner.h"
 
@@ -148,6 +149,16 @@ int cmd_golden(const std::string& action, const std::vector<std::string>& spec_a
   return failures ? 1 : 0;
 }
 
+// --threads 0: the cores that no other process keeps busy (see harness/free_cores.h).
+int default_threads() {
+  const CoreUse use = sample_core_use();
+  if (use.busy > 0)
+    std::cerr << fmt::format("note: {} of {} cores are busy with other processes; running on {} thread(s) "
+                             "(--threads N overrides)\n",
+                             use.busy, use.allowed, use.free());
+  return use.free();
+}
+
 // Every case directory of a run store: complete (its files match DONE), tampered, or
 // incomplete. Exit 1 when any is tampered.
 int cmd_verify(const fs::path& store) {
@@ -203,8 +214,9 @@ int main(int argc, char** argv) {
   auto add_run_options = [&](CLI::App* sub, bool with_scale) {
     if (with_scale) sub->add_option("--scale", options.scale, "quick (tests, main job) or full")->check(CLI::IsMember({"quick", "full"}));
     sub->add_option("--out", options.out_dir, "run store directory")->capture_default_str();
-    sub->add_option("--threads", options.threads, "worker threads (0: all cores)")
-        ->check(CLI::Range(0, kMaxThreads).description("0 (all cores) to " + std::to_string(kMaxThreads)));
+    sub->add_option("--threads", options.threads, "worker threads (0: the cores no other process keeps busy)")
+        ->check(CLI::Range(0, kMaxThreads).description("0 (the cores no other process keeps busy) to " +
+                                                   std::to_string(kMaxThreads)));
     sub->add_flag("--quiet", options.quiet, "no progress on stderr");
     add_memory_option(sub);
   };
@@ -257,6 +269,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (max_memory_gb > 0) options.limits.max_memory_bytes = max_memory_gb * 1e9;
+    if ((run->parsed() || golden->parsed()) && options.threads == 0) options.threads = default_threads();
     const SolverRegistry registry = make_registry();
     if (run->parsed()) {
       const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry, options.limits);

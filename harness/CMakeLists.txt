@@ -5,6 +5,7 @@ lumiflow_embed_text(${CMAKE_BINARY_DIR}/generated/embedded_schemas.cpp lumiflow:
   ${LUMIFLOW_SCHEMAS})
 
 add_library(lumiflow_harness
+  free_cores.cpp
   golden.cpp
   progress.cpp
   provenance.cpp

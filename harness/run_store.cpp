@@ -263,6 +263,12 @@ CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& re
     fs::remove_all(staging, ec);
     result.status = CaseStatus::Failed;
     result.message = err.what();
+  } catch (const std::bad_alloc&) {
+    progress.end_case();
+    fs::remove_all(staging, ec);
+    result.status = CaseStatus::Failed;
+    result.message = "out of memory while computing the case: an allocation its memory estimate did not foresee, "
+                     "or other processes hold the memory (lower the parameters that size it)";
   } catch (const std::exception& err) {
     progress.end_case();
     fs::remove_all(staging, ec);
