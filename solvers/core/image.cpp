@@ -68,7 +68,15 @@ Image read_pfm(const std::filesystem::path& path) {
   in.get();
   if ((magic != "PF" && magic != "Pf") || w <= 0 || h <= 0 || scale >= 0)
     throw std::runtime_error(path.string() + ": not a little-endian PFM image");
-  Image image(w, h, magic == "PF" ? 3 : 1);
+  // The header's size is checked against the file before anything is allocated.
+  const int channels = magic == "PF" ? 3 : 1;
+  const double bytes_needed = double(w) * double(h) * channels * sizeof(float);
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  if (ec || bytes_needed > double(file_bytes))
+    throw std::runtime_error(path.string() + ": the header's " + std::to_string(w) + "x" + std::to_string(h) +
+                             " pixels do not fit the file's " + std::to_string(ec ? 0 : file_bytes) + " bytes");
+  Image image(w, h, channels);
   const std::size_t row = static_cast<std::size_t>(w) * static_cast<std::size_t>(image.channels());
   for (int y = h - 1; y >= 0; --y) {
     in.read(reinterpret_cast<char*>(image.data() + static_cast<std::size_t>(y) * row),

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "core/atomic_file.h"
+#include "core/image.h"
 #include "core/json_file.h"
 #include "core/param_reader.h"
 
@@ -180,6 +181,18 @@ TEST(HostileInput, LoadJsonFileNamesAMissingFile) {
   } catch (const ParamError& e) {
     EXPECT_EQ(e.file(), fs::path("/nonexistent/scene.json"));
     EXPECT_NE(e.message().find("does not exist"), std::string::npos) << e.message();
+  }
+}
+
+
+TEST(HostileInput, APfmHeaderLargerThanItsFileIsRefusedBeforeAllocating) {
+  const fs::path d = scratch("pfm");
+  std::ofstream(d / "huge.pfm", std::ios::binary) << "PF\n2000000000 2000000000\n-1.0\n" << std::string(12, '\0');
+  try {
+    read_pfm(d / "huge.pfm");  // would allocate 48 EB
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("do not fit the file"), std::string::npos) << e.what();
   }
 }
 
