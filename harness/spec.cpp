@@ -35,7 +35,7 @@ Json parse_json_file(const fs::path& file) {
   }
 }
 
-void check_string_lengths(const Json& node, const fs::path& file, const std::string& pointer) {
+void check_sizes(const Json& node, const fs::path& file, const std::string& pointer) {
   if (node.is_string()) {
     if (node.get_ref<const std::string&>().size() > kMaxSpecStringLength)
       throw SpecError(file, pointer, fmt::format("expected a string of at most {} characters, got one of {}",
@@ -45,10 +45,13 @@ void check_string_lengths(const Json& node, const fs::path& file, const std::str
       if (key.size() > kMaxSpecStringLength)
         throw SpecError(file, pointer, fmt::format("expected keys of at most {} characters, got one of {}",
                                                    kMaxSpecStringLength, key.size()));
-      check_string_lengths(value, file, pointer + "/" + key);
+      check_sizes(value, file, pointer + "/" + key);
     }
   } else if (node.is_array()) {
-    for (std::size_t i = 0; i < node.size(); ++i) check_string_lengths(node[i], file, pointer + "/" + std::to_string(i));
+    if (node.size() > kMaxSpecArrayItems)
+      throw SpecError(file, pointer, fmt::format("expected an array of at most {} items, got one of {}",
+                                                 kMaxSpecArrayItems, node.size()));
+    for (std::size_t i = 0; i < node.size(); ++i) check_sizes(node[i], file, pointer + "/" + std::to_string(i));
   }
 }
 
@@ -194,9 +197,10 @@ Experiment load_experiment(const fs::path& file) {
   Experiment e;
   e.file = file;
   e.raw = parse_json_file(file);
-  // Long strings are refused before the schema's patterns see them: std::regex recurses
-  // once per character and overflows the stack on a 30,000-character name.
-  check_string_lengths(e.raw, file, "");
+  // Long strings and arrays are refused before the schema sees them: std::regex recurses once
+  // per character (a 30,000-character name overflowed the stack), and uniqueItems compares
+  // every pair of items (20,000 output names took minutes).
+  check_sizes(e.raw, file, "");
   validate_against_schema(e.raw, "experiment.schema.json", file);
   e.file_sha256 = sha256_hex(read_file(file, kMaxJsonFileBytes));
   e.name = e.raw["name"].get<std::string>();

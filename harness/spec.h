@@ -80,10 +80,13 @@ void validate_against_schema(const Json& document, const Json& schema, const std
 // with the line and column of a syntax error.
 Json parse_json_file(const std::filesystem::path& file);
 
-// Strings and keys of a spec are at most this long (names, labels, descriptions, paths).
+// Strings and keys of a spec are at most this long (names, labels, descriptions, paths), and
+// its arrays (sweep values, output names) at most this many items.
 inline constexpr std::size_t kMaxSpecStringLength = 4096;
-// Throws SpecError at the first string or key of `node` longer than kMaxSpecStringLength.
-void check_string_lengths(const Json& node, const std::filesystem::path& file, const std::string& pointer = "");
+inline constexpr std::size_t kMaxSpecArrayItems = 4096;
+// Throws SpecError at the first string or key of `node` longer than kMaxSpecStringLength, or
+// array longer than kMaxSpecArrayItems.
+void check_sizes(const Json& node, const std::filesystem::path& file, const std::string& pointer = "");
 
 // Sets a dotted key ("roulette.q") inside an object, creating intermediate objects.
 void set_dotted(Json& object, const std::string& dotted_key, const Json& value);

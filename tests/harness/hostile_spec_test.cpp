@@ -156,5 +156,14 @@ TEST(HostileSpec, EveryInputFileIsPartOfTheCaseId) {
   EXPECT_NE(a[0].id, b[0].id);
 }
 
+
+TEST(HostileSpec, LongArraysAreRefusedBeforeTheSchemaComparesTheirItems) {
+  Json s = mc_spec();
+  for (int i = 0; i < 20000; ++i) s["outputs"]["metrics"].push_back("m" + std::to_string(i));  // hung in uniqueItems
+  const std::string m = error_for(s);
+  EXPECT_NE(m.find("/outputs/metrics: expected an array of at most 4096 items, got one of 20002"), std::string::npos)
+      << m;
+}
+
 }  // namespace
 }  // namespace lumiflow::harness
