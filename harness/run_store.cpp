@@ -31,7 +31,7 @@ CaseState case_state(const fs::path& dir) {
     for (const auto& f : done.at("files")) {
       const std::string name = f.get<std::string>();
       if (!fs::is_regular_file(dir / name, ec)) return CaseState::Incomplete;
-      if (sha256_hex(read_file(dir / name)) != sha.at(name).get<std::string>()) return CaseState::Tampered;
+      if (sha256_file(dir / name) != sha.at(name).get<std::string>()) return CaseState::Tampered;
     }
     return CaseState::Complete;
   } catch (const std::exception&) {
@@ -240,7 +240,7 @@ CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& re
     // DONE, written last, lists every file with its SHA-256, so a result edited afterwards
     // is noticed (and recomputed) instead of being taken as complete.
     Json sha = Json::object();
-    for (const auto& f : files) sha[f] = sha256_hex(read_file(staging / f));
+    for (const auto& f : files) sha[f] = sha256_file(staging / f);
     write_file_atomic(staging / "DONE", Json{{"case_id", c.id}, {"files", files}, {"sha256", sha}}.dump() + "\n");
 
     // Swap the finished case into place; an older complete case is removed only afterwards.

@@ -386,7 +386,7 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
     }
     for (const auto& dep : c.dependencies) {
       try {
-        c.dependency_sha256.push_back(sha256_hex(read_file(dep)));
+        c.dependency_sha256.push_back(sha256_file(dep));
       } catch (const std::exception& err) {
         throw SpecError(e.file, "/params", std::string(err.what()) + " (an input file of case " + c.label + ")");
       }

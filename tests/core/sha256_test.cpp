@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace lumiflow {
@@ -22,6 +26,23 @@ TEST(Sha256, PaddingBoundaries) {
   EXPECT_EQ(sha256_hex(std::string(55, 'a')), "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318");
   EXPECT_EQ(sha256_hex(std::string(56, 'a')), "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
   EXPECT_EQ(sha256_hex(std::string(64, 'a')), "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
+}
+
+
+TEST(Sha256, PiecesInAnyLengthsGiveTheWholeDigest) {
+  const std::string text(1000000, 'a');
+  for (std::size_t piece : {1u, 7u, 63u, 64u, 65u, 4096u}) {
+    Sha256 h;
+    for (std::size_t i = 0; i < text.size(); i += piece) h.update(std::string_view(text).substr(i, piece));
+    EXPECT_EQ(h.hex(), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0") << piece;
+  }
+}
+
+TEST(Sha256, AFileIsHashedInPieces) {
+  const auto file = std::filesystem::temp_directory_path() / ("lumiflow_sha_" + std::to_string(::getpid()));
+  std::ofstream(file, std::ios::binary) << std::string(3 << 20, 'a') << "tail";
+  EXPECT_EQ(sha256_file(file), sha256_hex(std::string(3 << 20, 'a') + "tail"));
+  std::filesystem::remove(file);
 }
 
 }  // namespace
