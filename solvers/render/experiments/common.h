@@ -1,10 +1,14 @@
-// Helpers shared by the render solver drivers: scene loading with the chosen acceleration,
-// wall-clock timing, image statistics.
+// Helpers shared by the render solver drivers: scene loading (at validate time, to check it
+// and estimate it; at run time with the chosen acceleration), memory estimates, wall-clock
+// timing, image statistics.
 #pragma once
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <thread>
 
 #include "core/image.h"
 #include "harness/solver.h"
@@ -24,12 +28,58 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-inline Scene load_prepared(const std::filesystem::path& file, const RenderSettings& s, bool comma_quirk = true) {
+// The scene named by parameter `key`, read in a driver's read(). The harness calls read()
+// to validate a case before anything runs, so a scene or mesh that cannot be used fails
+// there, named with its file and JSON pointer or line; its OBJ files become dependencies of
+// the case (hashed into its id, listed in input_files) and its primitives' memory is
+// estimated. The harness calls read() again to run the case, and the run renders the scene
+// read then (take_prepared), so each run reads its files once.
+inline std::shared_ptr<Scene> read_scene(ParamReader& r, const std::string& key, const std::filesystem::path& file,
+                                         bool comma_quirk = true) {
   SceneLoadOptions o;
   o.nrenderer_comma_quirk = comma_quirk;
-  Scene scene = load_scene(file, o);
+  o.records = &r;  // the JSON reader estimates what it reads, against the scene file's keys
+  try {
+    auto scene = std::make_shared<Scene>(load_scene(file, o));
+    if (file.extension() == ".scn") {
+      double bytes = 0;
+      for (const Primitive& p : scene->primitives) bytes += peak_bytes_per_primitive(p.kind);
+      r.estimate_memory(key, bytes, "the scene's primitives and their BVH");
+    }
+    return scene;
+  } catch (const SceneError& e) {
+    throw e.as_param_error();
+  }
+}
+
+// The scene of read_scene for rendering (moved out: a case runs once), prepared with the
+// settings' acceleration; what its readers noticed (the .scn comma quirk, lights or
+// triangles dropped) goes to the case's warnings.
+inline Scene take_prepared(const std::shared_ptr<Scene>& loaded, const RenderSettings& s, harness::CaseOutputs& out) {
+  Scene scene = std::move(*loaded);
+  for (const std::string& w : scene.warnings) out.warning(w);
   scene.prepare(s.accel, s.bvh_min_primitives);
   return scene;
+}
+
+// Images of the rendered size alive at a case's peak: `images` of 3 float channels (a
+// render keeps its mean and its variance; the harness then writes each output image as PFM
+// text and PNG, about 1.5 images more: measured 667 MB peak RSS for one 4000² render with
+// variance, 3.5 images of 192 MB). Attributed to width, or to the scene when its camera
+// gives the size.
+inline void estimate_images(const ParamReader& r, const RenderSettings& s, const Scene& scene, double images) {
+  const double pixels = static_cast<double>(s.width_for(scene)) * static_cast<double>(s.height_for(scene));
+  r.estimate_memory(s.width > 0 ? "width" : "scene", images * pixels * 3.0 * sizeof(float),
+                    "the image buffers (mean and variance of each render, the output files)");
+}
+inline constexpr double kImagesWrittenAtOnce = 1.5;
+
+// Whitted's recursion frames past the inline ones, on every thread at once.
+inline void estimate_whitted_stack(const ParamReader& r, const RenderSettings& s) {
+  if (s.integrator != IntegratorKind::Whitted) return;
+  const double threads = std::max(1u, std::thread::hardware_concurrency());
+  r.estimate_memory("max_depth", threads * static_cast<double>(whitted_stack_bytes(s.whitted.max_depth)),
+                    "Whitted's recursion frames");
 }
 
 inline double image_mean(const Image& im) {

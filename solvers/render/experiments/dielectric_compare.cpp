@@ -2,8 +2,9 @@
 // and total internal reflection, and through the seed's unweighted dielectric (local +
 // reflected + refracted, IOR fixed at 1.5, decay only as a cut-off).
 //
-// Parameters (defaults): scene (required), width/height 0 (the scene's), max_depth 50,
-// min_weight 1e-4 (exact variant).
+// Parameters (defaults): scene (required), width/height 0 (the scene's; at most 65,536),
+// max_depth 50 (at most 10,000), min_weight 1e-4 (exact variant; the ray-tree bound of
+// check_whitted_tree, render.h).
 // Outputs: images exact, seed, difference (|seed − exact| per channel); metrics
 // mean_exact, mean_seed, mean_abs_difference, max_abs_difference, changed_fraction
 // (pixels differing by more than 1e-3 in a channel), rays_* of each variant (prefixes
@@ -12,6 +13,7 @@
 
 #include "render/experiments/common.h"
 #include "render/experiments/render_solvers.h"
+#include "render/limits.h"
 
 namespace lumiflow::render {
 namespace {
@@ -20,25 +22,35 @@ struct DielectricParams {
   std::filesystem::path scene;
   int width = 0, height = 0, max_depth = 50;
   double min_weight = 1e-4;
+  std::shared_ptr<Scene> loaded;  // the scene as read() found it
 
   void read(ParamReader& r) {
-    r.require_path("scene", scene).get("width", width).get("height", height).get("max_depth", max_depth);
+    r.require_path("scene", scene);
+    r.get_in("width", width, 0, kMaxImageSide).get_in("height", height, 0, kMaxImageSide);  // 0: the scene's
+    r.get_in("max_depth", max_depth, 0, kMaxDepth);
     r.get("min_weight", min_weight);
-    r.check("width", width >= 0, "a pixel count (0: the scene's)");
-    r.check("height", height >= 0, "a pixel count (0: the scene's)");
-    r.check("max_depth", max_depth >= 0, "a depth >= 0");
     r.check("min_weight", min_weight >= 0, "a weight >= 0");
     r.finish();
+    loaded = read_scene(r, "scene", scene);
+    const RenderSettings s = settings();
+    check_whitted_tree(r, s.whitted, *loaded);
+    estimate_images(r, s, *loaded, 5.0);  // both renders' mean and variance, the difference
+    estimate_whitted_stack(r, s);
+  }
+  // The exact variant's settings (run() then switches to the seed's).
+  RenderSettings settings() const {
+    RenderSettings s;
+    s.width = width;
+    s.height = height;
+    s.whitted.max_depth = max_depth;
+    s.whitted.min_weight = min_weight;
+    return s;
   }
 };
 
 void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
-  RenderSettings s;
-  s.width = p.width;
-  s.height = p.height;
-  s.whitted.max_depth = p.max_depth;
-  s.whitted.min_weight = p.min_weight;
-  const Scene scene = load_prepared(p.scene, s);
+  RenderSettings s = p.settings();
+  const Scene scene = take_prepared(p.loaded, s, ctx.out);
   const Stopwatch te;
   RenderOutput exact = render(scene, s, ctx.seed);
   ctx.out.timing("exact_s", te.seconds());

@@ -7,6 +7,7 @@
 //   point_scene  required: the point-light scene (ray_cast_cornel)
 //   path_scene   required: the area-light scene (path_tracing_cornel)
 //   width, height 0 (the scenes'), spp 1, max_depth 4 (path; Whitted uses 50), ref_spp 256
+//   (limits: limits.h; both scenes are read and checked at validate time)
 // The path tracers share one reference (default path tracer, ref_spp, box filter,
 // independent streams) and both use the box filter, so that they converge to the same
 // image; ray cast and Whitted are deterministic (their error is 0 by construction — the
@@ -16,6 +17,7 @@
 
 #include "render/experiments/common.h"
 #include "render/experiments/render_solvers.h"
+#include "render/limits.h"
 
 namespace lumiflow::render {
 namespace {
@@ -27,17 +29,30 @@ struct CompareParams {
   std::filesystem::path point_scene, path_scene;
   int width = 0, height = 0, spp = 1, max_depth = 4, ref_spp = 256;
 
+  std::shared_ptr<Scene> point_loaded, path_loaded;  // the scenes as read() found them
+
+  bool path() const { return method == Method::PathSeed || method == Method::PathDefault; }
+
   void read(ParamReader& r) {
     r.get_enum("method", method, {{"ray_cast", Method::RayCast}, {"whitted", Method::Whitted},
                                   {"path_seed", Method::PathSeed}, {"path_default", Method::PathDefault}});
     r.require_path("point_scene", point_scene).require_path("path_scene", path_scene);
-    r.get("width", width).get("height", height).get("spp", spp).get("max_depth", max_depth).get("ref_spp", ref_spp);
-    r.check("width", width >= 0, "a pixel count (0: the scene's)");
-    r.check("height", height >= 0, "a pixel count (0: the scene's)");
-    r.check("spp", spp >= 1, "at least one sample per pixel");
-    r.check("max_depth", max_depth >= 0, "a depth >= 0");
-    r.check("ref_spp", ref_spp >= 2, "at least two samples per pixel");
+    r.get_in("width", width, 0, kMaxImageSide).get_in("height", height, 0, kMaxImageSide);  // 0: the scene's
+    r.get_in("spp", spp, 1, kMaxSamplesPerPixel).get_in("max_depth", max_depth, 0, kMaxDepth);
+    r.get_in("ref_spp", ref_spp, 2, kMaxSamplesPerPixel);
     r.finish();
+    point_loaded = read_scene(r, "point_scene", point_scene);
+    path_loaded = read_scene(r, "path_scene", path_scene);
+    RenderSettings s;
+    s.width = width;
+    s.height = height;
+    // Path: the reference's and the image's mean and variance; else one render, written.
+    estimate_images(r, s, path() ? *path_loaded : *point_loaded, path() ? 4.0 : 2.0 + kImagesWrittenAtOnce);
+    if (method == Method::Whitted) {
+      s.integrator = IntegratorKind::Whitted;
+      check_whitted_tree(r, s.whitted, *point_loaded);
+      estimate_whitted_stack(r, s);
+    }
   }
 };
 
@@ -45,8 +60,8 @@ void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
   RenderSettings s;
   s.width = p.width;
   s.height = p.height;
-  const bool path = p.method == Method::PathSeed || p.method == Method::PathDefault;
-  const Scene scene = load_prepared(path ? p.path_scene : p.point_scene, s);
+  const bool path = p.path();
+  const Scene scene = take_prepared(path ? p.path_loaded : p.point_loaded, s, ctx.out);
   if (!path) {
     s.integrator = p.method == Method::RayCast ? IntegratorKind::RayCast : IntegratorKind::Whitted;
     const Stopwatch t;

@@ -8,9 +8,13 @@
 // sampler, nee, t_min, roulette "none" (+ roulette_stop_p 1e-4, roulette_q 0.25,
 // roulette_min_depth 3), accel "auto", bvh_min_primitives 16.
 //
+// Limits: RenderSettings' (render.h, limits.h); the scene is read and checked at validate
+// time (common.h: read_scene), its OBJ files are inputs of the case.
+//
 // Outputs: image "image" (linear radiance; PNG with NRenderer's clamp + sqrt gamma; with
 // its variance when spp > 1); metrics rays_* (deterministic counts), mean_radiance,
-// black_fraction; timings render_s, scene_s.
+// black_fraction; timings render_s, scene_s (reading it in read() is not counted); the scene
+// readers' warnings.
 #include "render/experiments/common.h"
 #include "render/experiments/render_solvers.h"
 
@@ -21,17 +25,23 @@ struct RenderImageParams {
   std::filesystem::path scene;
   bool comma_quirk = true;
   RenderSettings settings;
+  std::shared_ptr<Scene> loaded;  // the scene as read() found it
 
   void read(ParamReader& r) {
     r.require_path("scene", scene).get("comma_quirk", comma_quirk);
     settings.read(r);
     r.finish();
+    loaded = read_scene(r, "scene", scene, comma_quirk);
+    if (settings.integrator == IntegratorKind::Whitted) check_whitted_tree(r, settings.whitted, *loaded);
+    // The render's mean and variance; then the mean (and the variance) written.
+    estimate_images(r, settings, *loaded, settings.spp > 1 ? 2.0 + kImagesWrittenAtOnce : 1.0 + kImagesWrittenAtOnce);
+    estimate_whitted_stack(r, settings);
   }
 };
 
 void run_render_image(const RenderImageParams& p, harness::CaseContext& ctx) {
   const Stopwatch load;
-  const Scene scene = load_prepared(p.scene, p.settings, p.comma_quirk);
+  const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
   ctx.out.timing("scene_s", load.seconds());
   const Stopwatch t;
   RenderOutput r = render(scene, p.settings, ctx.seed);

@@ -16,6 +16,8 @@
 
 #include "render/experiments/common.h"
 #include "render/experiments/render_solvers.h"
+#include "render/limits.h"
+#include "render/scene/number_text.h"
 
 namespace lumiflow::render {
 namespace {
@@ -25,35 +27,45 @@ struct RouletteStudyParams {
   std::string rr = "none";
   int ref_spp = 0;
   RenderSettings settings;
+  std::shared_ptr<Scene> loaded;  // the scene as read() found it
 
   void read(ParamReader& r) {
-    r.require_path("scene", scene).get("rr", rr).get("ref_spp", ref_spp);
-    r.check("ref_spp", ref_spp >= 0, "a sample count (0: 16 × spp)");
+    r.require_path("scene", scene).get("rr", rr).get_in("ref_spp", ref_spp, 0, kMaxSamplesPerPixel);  // 0: 16 × spp
     settings.read(r);
     RouletteParams& rp = settings.path.roulette;
     const auto colon = rr.find(':');
     const std::string kind = rr.substr(0, colon);
     const std::string value = colon == std::string::npos ? "" : rr.substr(colon + 1);
     double v = 0;
-    try {
-      v = value.empty() ? 0.0 : std::stod(value);
-    } catch (const std::exception&) {
-      r.check("rr", false, "\"<kind>[:<number>]\"");
+    if (!value.empty()) {
+      std::string problem;
+      const auto parsed = parse_double(value, problem);  // all of it: "0.5abc" is not 0.5
+      r.check("rr", parsed.has_value(), "\"<kind>[:<number>]\" (after the colon: " + problem + ")");
+      v = *parsed;
     }
     if (kind == "none") rp.kind = RouletteKind::None;
     else if (kind == "seed") { rp.kind = RouletteKind::Seed; rp.stop_p = value.empty() ? 1e-4 : v; }
     else if (kind == "fixed") { rp.kind = RouletteKind::Fixed; rp.q = value.empty() ? 0.25 : v; }
-    else if (kind == "throughput") { rp.kind = RouletteKind::Throughput; if (!value.empty()) rp.min_depth = static_cast<int>(v); }
+    else if (kind == "throughput") {
+      rp.kind = RouletteKind::Throughput;
+      r.check("rr", value.empty() || (v == std::floor(v) && v >= 0 && v <= kMaxDepth),
+              "throughput:<min_depth> with an integer depth in [0, " + std::to_string(kMaxDepth) + "]");
+      if (!value.empty()) rp.min_depth = static_cast<int>(v);
+    }
     else r.check("rr", false, "one of none, seed:<p>, fixed:<q>, throughput:<min_depth>");
     r.check("rr", rp.stop_p >= 0 && rp.stop_p < 1 && rp.q >= 0 && rp.q < 1 && rp.min_depth >= 0,
             "a probability in [0, 1) or a depth >= 0");
     settings.whitted.roulette = rp;
     r.finish();
+    loaded = read_scene(r, "scene", scene);
+    if (settings.integrator == IntegratorKind::Whitted) check_whitted_tree(r, settings.whitted, *loaded);
+    estimate_images(r, settings, *loaded, 4.0);  // the reference's and the image's mean and variance
+    estimate_whitted_stack(r, settings);
   }
 };
 
 void run_roulette(const RouletteStudyParams& p, harness::CaseContext& ctx) {
-  const Scene scene = load_prepared(p.scene, p.settings);
+  const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
   const bool stochastic = p.settings.integrator == IntegratorKind::Path || p.settings.spp > 1;
   // Step 1: the reference — no roulette, more samples, independent streams.
   RenderSettings ref_s = p.settings;

@@ -15,6 +15,12 @@
 // Traversal order (closest hit): the children a ray meets are visited nearest entry first;
 // the others go on a stack with their entry distance and are dropped when popped beyond the
 // current closest hit. Any hit (shadow rays): no ordering, first blocker wins.
+//
+// A ray with a NaN or infinite component (or an origin beyond single precision), or a NaN
+// interval, hits nothing: the slab test keeps the previous bound on NaN (right for 0 · ∞ on
+// a slab face of a finite ray), so such a ray would meet every slot, the empty ones
+// (count −1, ref 0) included, and the any-hit traversal pushed those as interior nodes
+// (the root, again and again) until its stack overflowed. It now also skips them.
 #pragma once
 #include <bit>
 #include <cmath>
@@ -67,6 +73,16 @@ struct WideNode {
   for (int l = 0; l < kWidth; ++l) bits |= static_cast<unsigned>(m[l] & 1) << l;
   return bits;
 #endif
+}
+
+// Whether the traversal may run: a finite direction, an origin whose float rounding (and
+// the pad added to it) stays finite, and an interval that is not NaN. Scene coordinates are
+// bounded far below (limits.h), so no ray of a scene read from a file is refused.
+inline bool traversable(const Ray& r, double t_min, double t_max) {
+  constexpr double kMaxOrigin = 1e30;
+  for (int a = 0; a < 3; ++a)
+    if (!(std::fabs(r.o[a]) <= kMaxOrigin) || !std::isfinite(r.d[a])) return false;
+  return t_min <= t_max;
 }
 
 // Per-ray constants of the wide slab test.
@@ -156,7 +172,7 @@ class WideBvh {
   // and lowers t_max on a hit; `count` sees every node test and leaf.
   template <class F, class Count = NoTraversalCount>
   void closest(const Ray& r, double t_min, double& t_max, F&& hit, Count count = {}) const {
-    if (nodes_.empty()) return;
+    if (nodes_.empty() || !traversable(r, t_min, t_max)) return;
     const WideRay ray(r);
     const float tmin_f = float_below(t_min);
     float tmax_f = float_above(t_max);  // follows t_max, updated after each leaf
@@ -221,7 +237,7 @@ class WideBvh {
   // Any hit: `hit(first, count)` returns true when one of those primitives blocks the ray.
   template <class F>
   bool any(const Ray& r, double t_min, double t_max, F&& hit) const {
-    if (nodes_.empty()) return false;
+    if (nodes_.empty() || !traversable(r, t_min, t_max)) return false;
     const WideRay ray(r);
     const float tmin_f = float_below(t_min), tmax_f = float_above(t_max);
     std::int32_t stack[kStackSize];
@@ -236,7 +252,7 @@ class WideBvh {
         mask &= mask - 1;
         if (n.count[lane] > 0) {
           if (hit(n.ref[lane], n.count[lane])) return true;
-        } else {
+        } else if (n.count[lane] == 0) {
           stack[sp++] = n.ref[lane];
         }
       }

@@ -1,5 +1,7 @@
 // Radiance estimators for one camera ray. Each integrator file documents its equations.
 #pragma once
+#include <cstddef>
+
 #include "core/rng.h"
 #include "render/integrators/render_loop.h"
 #include "render/integrators/roulette.h"
@@ -15,9 +17,12 @@ enum class WhittedVariant { Exact, Seed };
 
 // Whitted (1980). Parameters (defaults):
 //   variant     exact | seed ("exact")
-//   max_depth   50    recursion depth cap (the camera ray is depth 0)
+//   max_depth   50    recursion depth cap (the camera ray is depth 0), at most kMaxDepth
+//                     (limits.h); the recursion runs on an explicit stack (whitted.cpp)
 //   min_weight  1e-4  exact: drop a branch whose throughput falls below this (its bias is
-//                     at most min_weight × the brightest radiance it could carry)
+//                     at most min_weight × the brightest radiance it could carry); with a
+//                     dielectric in the scene at least 2^-20 unless max_depth ≤ 20
+//                     (check_whitted_tree, render.h)
 //   roulette    none  (see roulette.h; the seed's experiment uses "seed", stop_p 1e-4)
 //   t_min       0.01  self-intersection offset in scene units (NRenderer's)
 //   feature_skips true  skip reflection rays in a scene with no specular or dielectric
@@ -32,6 +37,8 @@ struct WhittedParams {
   RouletteParams roulette;
 };
 Vec3 whitted_radiance(const Scene& scene, const Ray& ray, const WhittedParams& p, Rng& rng, RayCounts& counts);
+// Heap bytes of Whitted's recursion frames for one camera ray at most (per thread).
+std::size_t whitted_stack_bytes(int max_depth);
 
 enum class PathVariant { Default, Seed };
 enum class HemisphereSampler { Uniform, Cosine };

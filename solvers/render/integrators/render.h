@@ -14,6 +14,8 @@
 //   path_variant "default"|"seed", sampler "cosine"|"uniform" (seed: uniform),
 //   nee (seed: false), mis (true), t_min, roulette, roulette_stop_p, roulette_q, roulette_min_depth,
 //   accel "auto"|"bvh"|"none", bvh_min_primitives 16 (scene.h: the measured crossover)
+// Limits (limits.h): width, height ≤ 65,536; spp ≤ 2^20; max_depth ≤ 10,000; the Whitted
+// ray-tree bound of check_whitted_tree once the scene is known.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -38,7 +40,17 @@ struct RenderSettings {
 
   // Reads the keys above from `r` (does not call finish()).
   void read(ParamReader& r);
+  // The image size for `scene` (0 takes the scene camera's).
+  int width_for(const Scene& scene) const { return width > 0 ? width : scene.camera.width; }
+  int height_for(const Scene& scene) const { return height > 0 ? height : scene.camera.height; }
 };
+
+// Refuses, naming min_weight, an exact Whitted setting whose ray tree could grow
+// exponentially with the depth in this scene: every dielectric hit splits in two, so a level
+// may hold 2^depth rays unless min_weight prunes them (at most 1/min_weight per level while
+// every reflectance and tint is ≤ 1). Allowed: at most 2^kMaxWhittedLevelLog2 (limits.h)
+// rays per level.
+void check_whitted_tree(const ParamReader& r, const WhittedParams& p, const Scene& scene);
 
 RenderOutput render(const Scene& scene, const RenderSettings& s, std::uint64_t seed);
 

@@ -10,7 +10,17 @@
 //         "decay" 0.8 per reflection / 0.7 per refraction used only to stop below 1e-5;
 //         conductors are Lambertian (the seed picks the class by property presence).
 // The ambient term I_a is NRenderer's constant ambient, 0.
+//
+// The recursion runs on an explicit stack (one frame per level on the heap past the first
+// kInlineFrames), so max_depth is bounded by kMaxDepth (limits.h), never by the thread's
+// stack: two facing mirrors at depth 20,000 overflowed it. Each frame does exactly the
+// operations of the recursive form in the same order — the children are traced depth first
+// (reflection, then refraction) and their radiance added to the parent as they return — so
+// the random numbers and every sum are those of trace(r, depth) and the images the same bits.
 #include <cmath>
+#include <memory>
+#include <type_traits>
+#include <vector>
 
 #include "render/integrators/integrators.h"
 #include "render/integrators/local_shading.h"
@@ -19,12 +29,61 @@
 namespace lumiflow::render {
 namespace {
 
+// A reflected or refracted ray that a node adds to its radiance as coef · trace(ray).
+struct Branch {
+  Ray ray;
+  Vec3 coef;            // multiplies the branch's radiance (1 for the seed's unweighted sum)
+  Vec3 weight;          // path throughput of the branch (exact: for min_weight and roulette)
+  double decay = 1.0;   // the seed's cut-off factor
+  bool traced = true;   // false: dropped by min_weight, adds coef · 0 (as the recursion did)
+};
+
+// One level of the recursion: a surface hit whose branches are being traced.
+struct Frame {
+  Vec3 c;                                // radiance so far: emission, local terms, branches done
+  double rr = 1.0;                       // this level's roulette factor
+  const Material* absorbing = nullptr;   // inside a dielectric with absorption: Beer–Lambert over t
+  double t = 0.0;
+  int depth = 0;
+  int branches = 0, next = 0;
+  Branch branch[2];
+};
+
+// The frames of the levels in progress: the first kInlineFrames in place (uninitialised
+// storage: a camera ray must not pay for zeroing frames it does not use), deeper ones on
+// the heap, allocated only by the rays that go that deep.
+class FrameStack {
+ public:
+  static constexpr int kInlineFrames = 16;
+  FrameStack() {}  // leaves inline_ uninitialised
+  bool empty() const { return size_ == 0; }
+  Frame& top() { return at(size_ - 1); }
+  void push(const Frame& f) {
+    if (size_ < kInlineFrames) std::construct_at(&inline_.frames[size_], f);
+    else if (static_cast<std::size_t>(size_ - kInlineFrames) < spill_.size()) spill_[static_cast<std::size_t>(size_ - kInlineFrames)] = f;
+    else spill_.push_back(f);
+    ++size_;
+  }
+  void pop() { --size_; }
+
+ private:
+  Frame& at(int i) { return i < kInlineFrames ? inline_.frames[i] : spill_[static_cast<std::size_t>(i - kInlineFrames)]; }
+  union Inline {
+    Inline() {}
+    Frame frames[kInlineFrames];
+  } inline_;
+  std::vector<Frame> spill_;
+  int size_ = 0;
+};
+static_assert(std::is_trivially_copyable_v<Frame> && std::is_trivially_destructible_v<Frame>);
+
 struct Whitted {
   const Scene& scene;
   const WhittedParams& p;
   Rng& rng;
   RayCounts& counts;
   bool need_reflect, need_refract;
+  FrameStack stack;
 
   // Σ over lights of the unshadowed local term at a hit (n: the normal used for shading).
   Vec3 local(const Material& m, const Vec3& p_hit, const Vec3& v, const Vec3& n, bool seed) {
@@ -52,70 +111,124 @@ struct Whitted {
     return c;
   }
 
-  Vec3 trace(const Ray& ray, int depth, const Vec3& weight, double decay) {
+  // The radiance along a camera ray: trace(ray, 0) of the recursion, level by level.
+  Vec3 radiance(const Ray& camera_ray) {
+    Vec3 value;
+    if (!begin(camera_ray, 0, Vec3(1.0), 1.0, value)) return value;
+    for (;;) {
+      Frame& f = stack.top();
+      if (f.next < f.branches) {
+        const Branch b = f.branch[f.next];  // a copy: begin() may push and move the frames
+        Vec3 v(0.0);
+        if (b.traced && begin(b.ray, f.depth + 1, b.weight, b.decay, v)) continue;  // its frame is on top
+        f.c += b.coef * v;
+        ++f.next;
+        continue;
+      }
+      value = finish(f);
+      stack.pop();
+      if (stack.empty()) return value;
+      Frame& parent = stack.top();
+      parent.c += parent.branch[parent.next].coef * value;
+      ++parent.next;
+    }
+  }
+
+  // The first half of trace(ray, depth): depth cap, roulette, closest hit, local terms and
+  // the branches. Returns false with `value` set when the level ends here (no branch to
+  // trace), true when it pushed its frame.
+  bool begin(const Ray& ray, int depth, const Vec3& weight, double decay, Vec3& value) {
     // Step 1: depth cap and roulette (the seed's stops at every call).
-    if (depth > p.max_depth) return Vec3(0.0);
-    const double rr = roulette_weight(p.roulette, depth, weight, rng);
-    if (rr == 0.0) return Vec3(0.0);
+    value = Vec3(0.0);
+    if (depth > p.max_depth) return false;
+    Frame f;
+    f.depth = depth;
+    f.rr = roulette_weight(p.roulette, depth, weight, rng);
+    if (f.rr == 0.0) return false;
     // Step 2: closest hit.
     if (depth == 0) ++counts.primary; else ++counts.secondary;
     SurfaceHit hit;
-    if (!scene.intersect(ray, p.t_min, kInfinity, hit)) return Vec3(0.0);
+    if (!scene.intersect(ray, p.t_min, kInfinity, hit)) return false;
     const Material& m = scene.materials[static_cast<std::size_t>(hit.material)];
     const bool front = dot(ray.d, hit.n) < 0.0;
     const Vec3 nf = front ? hit.n : -hit.n;
-    Vec3 c = p.variant == WhittedVariant::Seed ? seed_shade(m, ray, hit, depth, decay)
-                                               : exact_shade(m, ray, hit, nf, front, depth, weight);
-    // Step 3: absorption along a segment inside a dielectric.
-    if (m.kind == MaterialKind::Dielectric && !front && max_component(m.absorption) > 0.0)
-      for (int k = 0; k < 3; ++k) c[k] *= std::exp(-m.absorption[k] * hit.t);
-    return c * rr;
+    if (p.variant == WhittedVariant::Seed) seed_shade(m, ray, hit, decay, f);
+    else exact_shade(m, ray, hit, nf, front, weight, f);
+    // Step 3 (applied in finish): absorption along a segment inside a dielectric.
+    if (m.kind == MaterialKind::Dielectric && !front && max_component(m.absorption) > 0.0) {
+      f.absorbing = &m;
+      f.t = hit.t;
+    }
+    if (f.branches == 0) {
+      value = finish(f);
+      return false;
+    }
+    stack.push(f);
+    return true;
   }
 
-  Vec3 exact_shade(const Material& m, const Ray& ray, const SurfaceHit& hit, const Vec3& nf, bool front, int depth,
-                   const Vec3& weight) {
-    auto recurse = [&](const Vec3& dir, const Vec3& w) {
-      if (max_component(w) < p.min_weight) return Vec3(0.0);
-      return trace({hit.p, dir}, depth + 1, w, 1.0);
+  // The second half of trace(ray, depth), once every branch has been added.
+  static Vec3 finish(Frame& f) {
+    if (f.absorbing)
+      for (int k = 0; k < 3; ++k) f.c[k] *= std::exp(-f.absorbing->absorption[k] * f.t);
+    return f.c * f.rr;
+  }
+
+  void add_branch(Frame& f, const Ray& ray, const Vec3& coef, const Vec3& weight, double decay, bool traced) {
+    f.branch[f.branches++] = Branch{ray, coef, weight, decay, traced};
+  }
+
+  void exact_shade(const Material& m, const Ray& ray, const SurfaceHit& hit, const Vec3& nf, bool front,
+                   const Vec3& weight, Frame& f) {
+    // recurse(dir, w) of the recursion: a branch that min_weight drops still adds coef · 0.
+    auto recurse = [&](const Vec3& dir, const Vec3& coef, const Vec3& w) {
+      add_branch(f, {hit.p, dir}, coef, w, 1.0, !(max_component(w) < p.min_weight));
     };
     switch (m.kind) {
-      case MaterialKind::Lambertian: return m.emission + local(m, hit.p, -ray.d, nf, false);
+      case MaterialKind::Lambertian: f.c = m.emission + local(m, hit.p, -ray.d, nf, false); return;
       case MaterialKind::Phong:
-      case MaterialKind::BlinnPhong: {
-        Vec3 c = m.emission + local(m, hit.p, -ray.d, nf, false);
-        if (need_reflect) c += m.specular * recurse(reflect(ray.d, nf), weight * m.specular);
-        return c;
-      }
+      case MaterialKind::BlinnPhong:
+        f.c = m.emission + local(m, hit.p, -ray.d, nf, false);
+        if (need_reflect) recurse(reflect(ray.d, nf), m.specular, weight * m.specular);
+        return;
       case MaterialKind::Conductor:
-        return m.emission + (need_reflect ? m.reflect * recurse(reflect(ray.d, nf), weight * m.reflect) : Vec3(0.0));
+        // emission + reflect · S, or emission + 0 without reflection rays.
+        if (need_reflect) {
+          f.c = m.emission;
+          recurse(reflect(ray.d, nf), m.reflect, weight * m.reflect);
+        } else {
+          f.c = m.emission + Vec3(0.0);
+        }
+        return;
       case MaterialKind::Dielectric: {
         const double eta_i = front ? 1.0 : m.ior, eta_t = front ? m.ior : 1.0;
         const double cos_i = -dot(ray.d, nf);
         const double F = fresnel_dielectric(cos_i, eta_i, eta_t);
-        Vec3 c = m.emission;
-        c += F * recurse(reflect(ray.d, nf), weight * F);
+        f.c = m.emission;
+        recurse(reflect(ray.d, nf), Vec3(F), weight * F);
         if (F < 1.0) {
           if (auto t = refract(ray.d, nf, eta_i, eta_t)) {
             const Vec3 w = (1.0 - F) * m.tint;
-            c += w * recurse(normalize(*t), weight * w);
+            recurse(normalize(*t), w, weight * w);
           }
         }
-        return c;
+        return;
       }
     }
-    return Vec3(0.0);
+    f.c = Vec3(0.0);
   }
 
-  Vec3 seed_shade(const Material& m, const Ray& ray, const SurfaceHit& hit, int depth, double decay) {
+  void seed_shade(const Material& m, const Ray& ray, const SurfaceHit& hit, double decay, Frame& f) {
     // The seed shades with the unflipped normal and picks the class by property presence.
     const bool mirror = m.kind == MaterialKind::Phong || m.kind == MaterialKind::BlinnPhong;
     const bool glass = m.kind == MaterialKind::Dielectric;
     Material local_m = m;
     if (!mirror) local_m.kind = MaterialKind::Lambertian;
-    Vec3 c = m.emission + local(local_m, hit.p, -ray.d, hit.n, true);
+    f.c = m.emission + local(local_m, hit.p, -ray.d, hit.n, true);
+    // c += trace(...): an unweighted branch (coefficient 1, exact), only above the cut-off.
     if ((mirror || glass) && need_reflect) {
       const double d = decay * 0.8;  // per reflection
-      if (d >= 1e-5) c += trace({hit.p, reflect(ray.d, hit.n)}, depth + 1, Vec3(1.0), d);
+      if (d >= 1e-5) add_branch(f, {hit.p, reflect(ray.d, hit.n)}, Vec3(1.0), Vec3(1.0), d, true);
     }
     if (glass && need_refract) {
       const double d = decay * 0.7;  // per refraction
@@ -123,21 +236,25 @@ struct Whitted {
       const Vec3 nf = front ? hit.n : -hit.n;
       const double eta_i = front ? 1.0 : 1.5, eta_t = front ? 1.5 : 1.0;  // IOR hard-coded (seed)
       if (d >= 1e-5)
-        if (auto t = refract(ray.d, nf, eta_i, eta_t)) c += trace({hit.p, normalize(*t)}, depth + 1, Vec3(1.0), d);
+        if (auto t = refract(ray.d, nf, eta_i, eta_t))
+          add_branch(f, {hit.p, normalize(*t)}, Vec3(1.0), Vec3(1.0), d, true);
     }
-    return c;
   }
 };
 
 }  // namespace
+
+std::size_t whitted_stack_bytes(int max_depth) {
+  return static_cast<std::size_t>(std::max(0, max_depth + 1 - FrameStack::kInlineFrames)) * sizeof(Frame);
+}
 
 Vec3 whitted_radiance(const Scene& scene, const Ray& ray, const WhittedParams& p, Rng& rng, RayCounts& counts) {
   // Skip what the scene does not need: no specular surface and no dielectric → no
   // reflection rays; no dielectric → no refraction rays.
   const SceneFeatures& f = scene.features();
   const bool all = !p.feature_skips;
-  Whitted w{scene, p, rng, counts, all || f.specular || f.dielectric, all || f.dielectric};
-  return w.trace(ray, 0, Vec3(1.0), 1.0);
+  Whitted w{scene, p, rng, counts, all || f.specular || f.dielectric, all || f.dielectric, {}};
+  return w.radiance(ray);
 }
 
 }  // namespace lumiflow::render

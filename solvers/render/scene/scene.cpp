@@ -4,8 +4,23 @@
 #include <bit>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 
 namespace lumiflow::render {
+
+double peak_bytes_per_primitive(ShapeKind kind) {
+  double shape = sizeof(Primitive), lanes = 0.0;
+  switch (kind) {
+    case ShapeKind::Sphere: shape += sizeof(Sphere); break;
+    case ShapeKind::Triangle: shape += sizeof(Triangle); lanes = 9 * sizeof(double); break;
+    case ShapeKind::Parallelogram: shape += sizeof(Parallelogram); break;
+  }
+  // prepare(): the shapes are copied into leaf order while the box, order and rank entries and
+  // the binary node share (leaves of 2 to 4: at most one node each) are alive; the wide nodes
+  // (a quarter of one each) and the four-lane copy come after the old shapes are freed.
+  const double build = sizeof(Aabb) + 2.0 * sizeof(int) + sizeof(BvhNode);
+  return shape + std::max(shape, sizeof(WideNode) / 4.0 + lanes) + build;
+}
 
 int Scene::add_material(Material m) {
   materials.push_back(std::move(m));
@@ -59,6 +74,10 @@ void Scene::prepare(Accel accel, int bvh_min_primitives, BvhBuildParams bvh) {
           boxes.push_back(parallelograms[static_cast<std::size_t>(p.index)].bounds());
           break;
       }
+      // The SAH bins centroids by their position in the centroid box: a NaN or infinite
+      // bound would make that undefined.
+      if (!all_finite(boxes.back().lo) || !all_finite(boxes.back().hi))
+        throw std::invalid_argument("primitive " + std::to_string(boxes.size() - 1) + " has non-finite bounds");
     }
     Bvh binary;
     binary.build(boxes, bvh);
@@ -184,6 +203,7 @@ int Scene::closest_primitive(const Ray& r, double t_min, double& t_best, Count c
 }
 
 bool Scene::intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit) const {
+  if (!traversable(r, t_min, t_max)) return false;  // the linear loop would agree; no NaN hit point
   double t_best = t_max;
   const int best = closest_primitive(r, t_min, t_best, NoTraversalCount{});
   if (best < 0) return false;
@@ -198,6 +218,7 @@ TraversalCounts Scene::traversal_counts(const Ray& r, double t_min, double t_max
 }
 
 bool Scene::occluded(const Ray& r, double t_min, double t_max) const {
+  if (!traversable(r, t_min, t_max)) return false;
   if (use_bvh_ && triangles_only_)
     return bvh_.any(r, t_min, t_max, [&](int first, int n) {
       for (int prim = first; prim < first + n; prim += 4) {

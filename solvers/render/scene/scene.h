@@ -41,6 +41,13 @@ struct SurfaceHit {
 
 enum class Accel { Auto, Bvh, None };
 
+// Peak bytes per primitive of a kind from loading a scene to rendering it with a BVH (the
+// peak is in prepare(), which copies the shapes into leaf order next to the BVH build's
+// boxes, then adds the wide nodes and, for triangles, the four-lane copy). For the drivers'
+// memory estimates: 332 bytes a triangle; a 2M-triangle OBJ mesh (render_image, ray cast at
+// 16×16) was estimated 688 MB with its vertices and measured at 613 MB peak RSS.
+double peak_bytes_per_primitive(ShapeKind kind);
+
 struct SceneFeatures {
   bool dielectric = false;  // some material refracts
   bool specular = false;    // some material reflects specularly (Phong, Blinn-Phong, conductor)
@@ -67,13 +74,16 @@ class Scene {
   void add_parallelogram(const Parallelogram& p, int material);
 
   // Must be called after the last primitive is added and before rendering. With a BVH the
-  // primitives are reordered into leaf order (primitive ids change).
+  // primitives are reordered into leaf order (primitive ids change). Throws
+  // std::invalid_argument for a primitive with an unknown material or non-finite bounds
+  // (the scene readers refuse both; a scene built in code may not).
   void prepare(Accel accel = Accel::Auto, int bvh_min_primitives = 16, BvhBuildParams bvh = {});
   bool uses_bvh() const { return use_bvh_; }
   const WideBvh& bvh() const { return bvh_; }
   const SceneFeatures& features() const { return features_; }
 
-  // Closest surface hit in (t_min, t_max).
+  // Closest surface hit in (t_min, t_max). A ray with a non-finite origin or direction hits
+  // nothing (with or without the BVH); the scene readers make sure no integrator forms one.
   bool intersect(const Ray& r, double t_min, double t_max, SurfaceHit& hit) const;
   // The BVH work of that query (zero counts without a BVH), for benchmarks.
   TraversalCounts traversal_counts(const Ray& r, double t_min, double t_max) const;

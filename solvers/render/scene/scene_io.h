@@ -13,27 +13,59 @@
 // Errors are SceneError "<file>: <JSON pointer>: <what>" (missing material, degenerate
 // triangle, NaN, IOR ≤ 0, zero radius, ...).
 //
-// .scn: NRenderer's line format (framework-facts §1.1). Numbers are read with
-// istream >> float exactly as NRenderer does, so "0.05, 0.05" yields (0.05, 0) — the comma
+// .scn: NRenderer's line format (framework-facts §1.1). Numbers are read as NRenderer reads
+// them (single precision, correctly rounded), so "0.05, 0.05" yields (0.05, 0) — the comma
 // quirk — unless `nrenderer_comma_quirk` is false (then commas separate numbers). Either
-// way each affected line is reported in Scene::warnings.
+// way each affected line is reported in Scene::warnings. Unlike NRenderer, a malformed number
+// ("nan", "inf", "1e308" beyond single precision, "abc", "0x10", "1.5f"), a missing one or
+// one too many is an error "<file>:<line>: ..." naming what was expected.
+//
+// Both formats refuse, with the file and the JSON pointer or line: non-finite values and
+// values that overflow once translated or scaled (|coordinate| ≤ kMaxSceneCoordinate,
+// limits.h), zero directions and normals, radii ≤ 0, zero-area triangles, parallelograms
+// and area lights, and more than kMaxPrimitives primitives.
+//
+// OBJ meshes (JSON "mesh" objects): v and f records (polygons fan-triangulated; v/t/n and
+// negative, relative indices accepted; other records ignored). A malformed number or index,
+// an index out of range or a face of fewer than 3 vertices is an error "<obj>:<line>: ...".
+// Zero-area triangles, common in meshes exported from modelling tools, are skipped and
+// counted in one warning per file (a single triangle written out in a scene file is refused
+// instead: there it is a mistake).
 #pragma once
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/param_reader.h"
 #include "render/scene/scene.h"
 
 namespace lumiflow::render {
 
+// A scene that cannot be used: `where` is the file, or "<file>:<line>" for the line formats
+// (.scn, OBJ); `pointer` the JSON pointer inside a JSON scene ("" otherwise).
+// what() is "<where>: <pointer>: <message>" (or "<where>: <message>").
 class SceneError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  SceneError(std::string where, std::string pointer, std::string message);
+  const std::string& where() const { return where_; }
+  const std::string& pointer() const { return pointer_; }
+  const std::string& message() const { return message_; }
+  // The same error as a parameter error naming the scene file, so the harness reports it
+  // as "<scene>: <pointer>: <message> (read for <spec>, case <label>)".
+  ParamError as_param_error() const { return ParamError(pointer_, message_, where_); }
+
+ private:
+  std::string where_, pointer_, message_;
 };
 
 struct SceneLoadOptions {
   bool nrenderer_comma_quirk = true;  // .scn: reproduce NRenderer's reading of "0.05,"
+  // When set, the JSON reader shares its records with this reader: the OBJ files a scene
+  // names become the case's dependencies, and their memory is estimated (attributed to the
+  // scene file's "/objects/<i>/file") before they are read.
+  const ParamReader* records = nullptr;
 };
 
 // The JSON camera object {position, look_at, up, fov_deg, width, height} (also used by the
@@ -42,9 +74,23 @@ void read_camera(ParamReader r, CameraDesc& c);
 
 // Dispatches on the extension (.json or .scn).
 Scene load_scene(const std::filesystem::path& file, const SceneLoadOptions& options = {});
-Scene parse_scene_json(const Json& json, const std::filesystem::path& base_dir, const std::string& file_label);
+Scene parse_scene_json(const Json& json, const std::filesystem::path& base_dir, const std::string& file_label,
+                       const SceneLoadOptions& options = {});
 Scene parse_scn(const std::string& text, const std::string& file_label, const SceneLoadOptions& options = {});
-// Triangles of an OBJ file (v and f records; polygons fan-triangulated; normals computed).
-std::vector<Triangle> load_obj(const std::filesystem::path& file, double scale, const Vec3& translate);
+
+// What an OBJ file holds, counted without storing it (a streaming pass): the memory of a
+// mesh is estimated from these before it is read.
+struct ObjCounts {
+  std::size_t vertices = 0;
+  std::size_t triangles = 0;  // after fan triangulation, degenerate ones included
+};
+ObjCounts count_obj(const std::filesystem::path& file);
+
+struct ObjMesh {
+  std::vector<Triangle> triangles;
+  std::vector<std::string> warnings;  // zero-area triangles skipped
+};
+// Triangles of an OBJ file, each vertex scaled then translated (normals from the winding).
+ObjMesh load_obj(const std::filesystem::path& file, double scale, const Vec3& translate);
 
 }  // namespace lumiflow::render

@@ -1,17 +1,51 @@
+#include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <sstream>
+#include <string_view>
 
+#include "core/atomic_file.h"
+#include "core/json_file.h"
+#include "render/limits.h"
+#include "render/scene/number_text.h"
 #include "render/scene/scene_io.h"
 
 namespace lumiflow::render {
 
+SceneError::SceneError(std::string where, std::string pointer, std::string message)
+    : std::runtime_error(where + ": " + (pointer.empty() ? "" : pointer + ": ") + message),
+      where_(std::move(where)), pointer_(std::move(pointer)), message_(std::move(message)) {}
+
+namespace {
+
+const std::string kWithinBounds = "within ±1e15 scene units";  // kMaxSceneCoordinate
+
+bool within_bounds(const Vec3& p) {
+  for (int a = 0; a < 3; ++a)
+    if (!(std::fabs(p[a]) <= kMaxSceneCoordinate)) return false;
+  return true;
+}
+
+// `v` normalised, or a zero vector when it has no direction that normalize() keeps finite
+// (zero, or so small or large that its squared length under- or overflows).
+Vec3 unit_or_zero(const Vec3& v) {
+  const double len = length(v);
+  if (!(len > 0.0) || !std::isfinite(len)) return Vec3(0.0);
+  return normalize(v);
+}
+
+// A point of the scene after its translation: finite and within the coordinate bound.
+void check_point(const ParamReader& r, const std::string& key, const Vec3& p, const std::string& what) {
+  r.check(key, within_bounds(p), what + " " + kWithinBounds);
+}
+
+}  // namespace
+
 void read_camera(ParamReader r, CameraDesc& c) {
   r.get("position", c.position).get("look_at", c.look_at).get("up", c.up).get("fov_deg", c.fov_deg);
-  r.get("width", c.width).get("height", c.height);
+  r.get_in("width", c.width, 1, kMaxImageSide).get_in("height", c.height, 1, kMaxImageSide);
   r.check("fov_deg", c.fov_deg > 0 && c.fov_deg < 180, "a vertical field of view in (0, 180) degrees");
-  r.check("width", c.width > 0, "a positive pixel count");
-  r.check("height", c.height > 0, "a positive pixel count");
+  check_point(r, "position", c.position, "a position");  // also bounds the camera rays' origins
+  check_point(r, "look_at", c.look_at, "a point");
   r.check("look_at", length_squared(c.look_at - c.position) > 0, "a point other than the camera position");
   r.check("up", length_squared(cross(c.up, c.position - c.look_at)) > 0, "an up vector not parallel to the view direction");
   r.finish();
@@ -22,7 +56,7 @@ namespace {
 Material read_material_fields(ParamReader r) {
   Material m;
   r.require("name", m.name);
-  if (!r.has("type")) throw ParamError(r.pointer_of("type"), "required key is missing");
+  if (!r.has("type")) throw r.fail(r.pointer_of("type"), "required key is missing");
   r.get_enum("type", m.kind,
              {{"lambertian", MaterialKind::Lambertian}, {"phong", MaterialKind::Phong},
               {"blinn_phong", MaterialKind::BlinnPhong}, {"dielectric", MaterialKind::Dielectric},
@@ -48,61 +82,105 @@ int material_of(ParamReader& r, const Scene& s) {
   if (id < 0) {
     std::string known;
     for (const auto& m : s.materials) known += (known.empty() ? "" : ", ") + m.name;
-    throw ParamError(r.pointer_of("material"), "no material named \"" + name + "\" (defined: " + known + ")");
+    throw r.fail(r.pointer_of("material"), "no material named \"" + name + "\" (defined: " + known + ")");
   }
   return id;
 }
 
-void read_object(ParamReader r, Scene& s, const Vec3& translation) {
+void check_primitive_count(const ParamReader& r, const std::string& key, std::size_t count) {
+  r.check(key, count <= kMaxPrimitives,
+          "at most " + std::to_string(kMaxPrimitives) + " primitives in a scene (this one would have " +
+              std::to_string(count) + ")");
+}
+
+// A "mesh" object: the OBJ file is counted first, its memory estimated (so that the harness
+// can refuse it before it is read), then read.
+// Returns the number of triangles added.
+std::size_t read_mesh(ParamReader& r, Scene& s, int mat, const Vec3& t) {
+  std::filesystem::path file;
+  double scale = 1.0;
+  r.require_path("file", file).get("scale", scale);
+  r.check("scale", scale > 0 && scale <= kMaxSceneCoordinate, "a positive scale up to 1e15");
+  try {
+    const ObjCounts counts = count_obj(file);
+    check_primitive_count(r, "file", s.primitives.size() + counts.triangles);
+    r.check("file", counts.vertices <= kMaxPrimitives,
+            "an OBJ file of at most " + std::to_string(kMaxPrimitives) + " vertices");
+    r.estimate_memory("file",
+                      static_cast<double>(counts.triangles) * peak_bytes_per_primitive(ShapeKind::Triangle) +
+                          static_cast<double>(counts.vertices) * sizeof(Vec3),
+                      "the triangles of " + file.filename().string() + " and their BVH");
+    ObjMesh mesh = load_obj(file, scale, t);
+    for (const Triangle& tri : mesh.triangles) s.add_triangle(tri, mat);
+    for (std::string& w : mesh.warnings) s.warnings.push_back(std::move(w));
+    return mesh.triangles.size();
+  } catch (const SceneError& e) {
+    // The OBJ's own line, and which object of the scene refers to it.
+    throw SceneError(e.where(), e.pointer(), e.message() + " (the mesh of " + r.source_file().string() + " " +
+                                                 r.pointer_of("file") + ")");
+  }
+}
+
+// Returns the number of triangles a mesh object added (0 for the other objects).
+std::size_t read_object(ParamReader r, Scene& s, const Vec3& translation) {
   std::string type;
   r.require("type", type);
   Vec3 t = translation, extra{0.0, 0.0, 0.0};
   r.get("translate", extra);
   t += extra;
+  check_point(r, "translate", t, "a translation (with the model's)");
   const int mat = material_of(r, s);
+  std::size_t mesh_triangles = 0;
   if (type == "sphere") {
     Sphere sp;
     r.require("center", sp.centre).require("radius", sp.radius);
-    r.check("radius", sp.radius > 0, "a positive radius");
+    r.check("radius", sp.radius > 0 && sp.radius <= kMaxSceneCoordinate, "a positive radius up to 1e15");
     sp.centre += t;
+    check_point(r, "center", sp.centre, "a centre (translated)");
     s.add_sphere(sp, mat);
   } else if (type == "triangle") {
     std::vector<Vec3> v;
     r.require("vertices", v);
     r.check("vertices", v.size() == 3, "three vertices");
+    for (Vec3& p : v) {
+      p += t;
+      check_point(r, "vertices", p, "vertices (translated)");
+    }
     const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
     r.check("vertices", length(n) > 1e-12 * (length_squared(v[1] - v[0]) + length_squared(v[2] - v[0])),
             "a non-degenerate triangle (the three vertices are collinear)");
-    Triangle tri = Triangle::from_vertices(v[0] + t, v[1] + t, v[2] + t);
+    Triangle tri = Triangle::from_vertices(v[0], v[1], v[2]);
     if (r.has("normal")) {
       Vec3 fn;
       r.get("normal", fn);
-      r.check("normal", length(fn) > 0, "a non-zero normal");
+      r.check("normal", unit_or_zero(fn) != Vec3(0.0), "a non-zero normal");
       tri.normal = normalize(fn);
     }
     s.add_triangle(tri, mat);
   } else if (type == "parallelogram") {
     Vec3 corner, u, v;
     r.require("corner", corner).require("u", u).require("v", v);
+    check_point(r, "corner", corner + t, "a corner (translated)");
+    check_point(r, "u", u, "an edge");
+    check_point(r, "v", v, "an edge");
+    check_point(r, "v", corner + t + u + v, "a far corner (translated)");
     const Vec3 n = cross(u, v);
     r.check("v", length(n) > 1e-12 * (length_squared(u) + length_squared(v)),
             "an edge not parallel to u (degenerate parallelogram)");
     Vec3 fn = n;
     if (r.has("normal")) {
       r.get("normal", fn);
-      r.check("normal", length(fn) > 0, "a non-zero normal");
+      r.check("normal", unit_or_zero(fn) != Vec3(0.0), "a non-zero normal");
     }
     s.add_parallelogram(Parallelogram::make(corner + t, u, v, fn), mat);
   } else if (type == "mesh") {
-    std::filesystem::path file;
-    double scale = 1.0;
-    r.require_path("file", file).get("scale", scale);
-    r.check("scale", scale > 0, "a positive scale");
-    for (const Triangle& tri : load_obj(file, scale, t)) s.add_triangle(tri, mat);
+    mesh_triangles = read_mesh(r, s, mat, t);
   } else {
-    throw ParamError(r.pointer_of("type"), "expected one of \"sphere\", \"triangle\", \"parallelogram\", \"mesh\", got \"" + type + "\"");
+    throw r.fail(r.pointer_of("type"), "expected one of \"sphere\", \"triangle\", \"parallelogram\", \"mesh\", got \"" + type + "\"");
   }
+  check_primitive_count(r, "type", s.primitives.size());
   r.finish();
+  return mesh_triangles;
 }
 
 void read_light(ParamReader r, Scene& s) {
@@ -111,32 +189,48 @@ void read_light(ParamReader r, Scene& s) {
   if (type == "point") {
     PointLight l;
     r.require("intensity", l.intensity).require("position", l.position);
+    check_point(r, "position", l.position, "a position");
     s.point_lights.push_back(l);
   } else if (type == "area") {
     AreaLight l;
     Vec3 corner, u, v;
     r.require("radiance", l.radiance).require("corner", corner).require("u", u).require("v", v);
-    r.check("v", length(cross(u, v)) > 0, "an edge not parallel to u (degenerate area light)");
+    check_point(r, "corner", corner, "a corner");
+    check_point(r, "u", u, "an edge");
+    check_point(r, "v", v, "an edge");
+    r.check("v", unit_or_zero(cross(u, v)) != Vec3(0.0), "an edge not parallel to u (degenerate area light)");
     l.shape = Parallelogram::make(corner, u, v, cross(u, v));
     s.area_lights.push_back(l);
   } else if (type == "directional") {
     DirectionalLight l;
     r.require("irradiance", l.irradiance).require("direction", l.direction);
-    r.check("direction", length(l.direction) > 0, "a non-zero direction");
+    r.check("direction", unit_or_zero(l.direction) != Vec3(0.0), "a non-zero direction");
     l.direction = normalize(l.direction);
     s.directional_lights.push_back(l);
   } else {
-    throw ParamError(r.pointer_of("type"), "expected one of \"point\", \"area\", \"directional\", got \"" + type + "\"");
+    throw r.fail(r.pointer_of("type"), "expected one of \"point\", \"area\", \"directional\", got \"" + type + "\"");
   }
   r.finish();
 }
 
+// The memory of the primitives a scene file writes out itself (meshes are estimated when read).
+void estimate_explicit_primitives(const ParamReader& r, const Scene& s, std::size_t mesh_triangles) {
+  const double bytes =
+      static_cast<double>(s.spheres.size()) * peak_bytes_per_primitive(ShapeKind::Sphere) +
+      static_cast<double>(s.triangles.size() - mesh_triangles) * peak_bytes_per_primitive(ShapeKind::Triangle) +
+      static_cast<double>(s.parallelograms.size()) * peak_bytes_per_primitive(ShapeKind::Parallelogram);
+  r.estimate_memory("objects", bytes, "the scene's primitives and their BVH");
+}
+
 }  // namespace
 
-Scene parse_scene_json(const Json& json, const std::filesystem::path& base_dir, const std::string& file_label) {
+Scene parse_scene_json(const Json& json, const std::filesystem::path& base_dir, const std::string& file_label,
+                       const SceneLoadOptions& options) {
   try {
     if (!json.is_object()) throw ParamError("", "a scene is a JSON object");
     ParamReader r(json, "", base_dir);
+    if (options.records) r.share_records_with(*options.records);
+    r.set_source_file(file_label);
     Scene s;
     std::string schema, description;
     r.get("$schema", schema).get("description", description);
@@ -144,83 +238,206 @@ Scene parse_scene_json(const Json& json, const std::filesystem::path& base_dir, 
     for (ParamReader& m : r.children("materials")) {
       Material mat = read_material_fields(m);
       if (s.find_material(mat.name) >= 0)
-        throw ParamError(m.pointer_of("name"), "material \"" + mat.name + "\" is defined twice");
+        throw m.fail(m.pointer_of("name"), "material \"" + mat.name + "\" is defined twice");
       s.add_material(std::move(mat));
     }
-    for (ParamReader& o : r.children("objects")) read_object(o, s, Vec3(0.0));
+    std::size_t mesh_triangles = 0;
+    for (ParamReader& o : r.children("objects")) mesh_triangles += read_object(o, s, Vec3(0.0));
     for (ParamReader& m : r.children("models")) {
       std::string name;
       Vec3 translation{0.0, 0.0, 0.0};
       m.get("name", name).get("translation", translation);
-      for (ParamReader& o : m.children("objects")) read_object(o, s, translation);
+      check_point(m, "translation", translation, "a translation");
+      for (ParamReader& o : m.children("objects")) mesh_triangles += read_object(o, s, translation);
       m.finish();
     }
     for (ParamReader& l : r.children("lights")) read_light(l, s);
     r.finish();
     if (s.primitives.empty()) throw ParamError("/objects", "the scene has no objects");
+    estimate_explicit_primitives(r, s, mesh_triangles);
     return s;
   } catch (const ParamError& e) {
-    throw SceneError(file_label + ": " + (e.pointer().empty() ? "/" : e.pointer()) + ": " + e.message());
+    throw SceneError(file_label, e.pointer().empty() ? "/" : e.pointer(), e.message());
   } catch (const Json::exception& e) {
-    throw SceneError(file_label + ": " + e.what());
+    throw SceneError(file_label, "", e.what());
   }
 }
 
 Scene load_scene(const std::filesystem::path& file, const SceneLoadOptions& options) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneError(file.string() + ": cannot open the scene file");
-  std::stringstream ss;
-  ss << in.rdbuf();
   const std::string ext = file.extension().string();
-  if (ext == ".scn") return parse_scn(ss.str(), file.string(), options);
-  if (ext != ".json") throw SceneError(file.string() + ": unknown scene format (expected .json or .scn)");
+  if (ext == ".scn") {
+    std::string text;
+    try {
+      text = read_file(file, kMaxScnFileBytes);
+    } catch (const std::exception& e) {
+      std::string what = e.what();
+      const std::string prefix = file.string() + ": ";
+      if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+      throw SceneError(file.string(), "", what);
+    }
+    return parse_scn(text, file.string(), options);
+  }
+  if (ext != ".json") throw SceneError(file.string(), "", "unknown scene format (expected .json or .scn)");
   Json j;
   try {
-    j = Json::parse(ss.str());
-  } catch (const Json::parse_error& e) {
-    throw SceneError(file.string() + ": invalid JSON: " + e.what());
+    j = load_json_file(file);  // bounded in size and nesting
+  } catch (const ParamError& e) {
+    throw SceneError(file.string(), e.pointer(), e.message());
   }
-  return parse_scene_json(j, file.parent_path(), file.string());
+  return parse_scene_json(j, file.parent_path(), file.string(), options);
 }
 
-std::vector<Triangle> load_obj(const std::filesystem::path& file, double scale, const Vec3& translate) {
-  std::ifstream in(file);
-  if (!in) throw SceneError(file.string() + ": cannot open the OBJ file");
-  std::vector<Vec3> v;
-  std::vector<Triangle> out;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    std::istringstream ls(line);
-    std::string tag;
-    ls >> tag;
+// ---- OBJ ----
+namespace {
+
+class ObjLines {
+ public:
+  explicit ObjLines(const std::filesystem::path& file) : file_(file) {
+    // Checked before opening: a FIFO would block the open, /dev/zero never end.
+    if (const std::string problem = regular_file_problem(file); !problem.empty())
+      throw SceneError(file.string(), "", "cannot read the OBJ file: " + problem);
+    in_.open(file);
+    if (!in_) throw SceneError(file.string(), "", "cannot open the OBJ file");
+  }
+  // The next record's tag and the rest of its line; false at the end of the file.
+  bool next(std::string& tag, std::string_view& rest) {
+    while (std::getline(in_, line_)) {
+      ++line_no_;
+      if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+      std::string_view v = line_;
+      const auto first = v.find_first_not_of(" \t");
+      if (first == std::string_view::npos || v[first] == '#') continue;
+      v.remove_prefix(first);
+      const auto end = v.find_first_of(" \t");
+      tag.assign(v.substr(0, end));
+      rest = end == std::string_view::npos ? std::string_view{} : v.substr(end);
+      return true;
+    }
+    if (in_.bad()) fail("read error");
+    return false;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw SceneError(file_.string() + ":" + std::to_string(line_no_), "", what);
+  }
+  int line() const { return line_no_; }
+
+ private:
+  std::filesystem::path file_;
+  std::ifstream in_;
+  std::string line_;
+  int line_no_ = 0;
+};
+
+// The whitespace-separated tokens of `rest`.
+std::vector<std::string_view> tokens(std::string_view rest) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (true) {
+    i = rest.find_first_not_of(" \t", i);
+    if (i == std::string_view::npos) break;
+    const std::size_t end = std::min(rest.find_first_of(" \t", i), rest.size());
+    out.push_back(rest.substr(i, end - i));
+    i = end;
+  }
+  return out;
+}
+
+// The vertex index (1-based, or negative: relative to the last vertex) of a face entry
+// "v", "v/t", "v//n" or "v/t/n", as a 0-based index into the `vertices` read so far.
+std::size_t face_vertex(const ObjLines& lines, std::string_view entry, std::size_t vertices) {
+  const auto slash = entry.find('/');
+  std::string problem;
+  const auto index = parse_integer(entry.substr(0, slash), problem);
+  if (!index)
+    lines.fail("expected a vertex index (an integer, optionally with /texture/normal indices), got \"" +
+               std::string(entry) + "\" (" + problem + ")");
+  if (slash != std::string_view::npos) {
+    for (std::string_view part = entry.substr(slash + 1);;) {
+      const auto next = part.find('/');
+      const std::string_view p = part.substr(0, next);
+      if (!p.empty() && !parse_integer(p, problem))
+        lines.fail("expected integer texture and normal indices in \"" + std::string(entry) + "\"");
+      if (next == std::string_view::npos) break;
+      part = part.substr(next + 1);
+    }
+  }
+  const long long n = static_cast<long long>(vertices);
+  const long long i = *index < 0 ? n + *index : *index - 1;  // −1: the last vertex so far
+  if (*index == 0 || i < 0 || i >= n)
+    lines.fail("vertex index " + std::to_string(*index) + " out of range (" + std::to_string(vertices) +
+               " vertices so far; 1-based, negative counts back from the last)");
+  return static_cast<std::size_t>(i);
+}
+
+}  // namespace
+
+ObjCounts count_obj(const std::filesystem::path& file) {
+  ObjLines lines(file);
+  ObjCounts c;
+  std::string tag;
+  std::string_view rest;
+  while (lines.next(tag, rest)) {
     if (tag == "v") {
-      Vec3 p;
-      ls >> p[0] >> p[1] >> p[2];
-      if (!ls) throw SceneError(file.string() + ":" + std::to_string(line_no) + ": malformed vertex");
-      v.push_back(scale * p + translate);
+      ++c.vertices;
     } else if (tag == "f") {
-      std::vector<int> idx;
-      std::string tok;
-      while (ls >> tok) {
-        int i = std::stoi(tok.substr(0, tok.find('/')));
-        if (i < 0) i = static_cast<int>(v.size()) + i + 1;  // relative index
-        if (i < 1 || i > static_cast<int>(v.size()))
-          throw SceneError(file.string() + ":" + std::to_string(line_no) + ": face index out of range");
-        idx.push_back(i - 1);
+      std::size_t n = 0;
+      for (std::size_t i = 0; (i = rest.find_first_not_of(" \t", i)) != std::string_view::npos; ++n)
+        i = std::min(rest.find_first_of(" \t", i), rest.size());
+      if (n >= 3) c.triangles += n - 2;
+    }
+    if (c.triangles > kMaxPrimitives || c.vertices > kMaxPrimitives)
+      lines.fail("more than " + std::to_string(kMaxPrimitives) + " triangles or vertices (the limit of one scene)");
+  }
+  return c;
+}
+
+ObjMesh load_obj(const std::filesystem::path& file, double scale, const Vec3& translate) {
+  const ObjCounts counts = count_obj(file);  // the vectors are reserved once, never regrown
+  ObjLines lines(file);
+  std::vector<Vec3> v;
+  v.reserve(counts.vertices);
+  ObjMesh mesh;
+  mesh.triangles.reserve(counts.triangles);
+  std::size_t degenerate = 0;
+  int first_degenerate_line = 0;
+  std::string tag, problem;
+  std::string_view rest;
+  std::vector<std::size_t> idx;
+  while (lines.next(tag, rest)) {
+    if (tag == "v") {
+      // x y z, then an optional w or vertex colour (numbers, ignored).
+      const std::vector<std::string_view> t = tokens(rest);
+      if (t.size() < 3) lines.fail("expected a vertex \"v x y z\", got " + std::to_string(t.size()) + " numbers");
+      Vec3 p;
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        const auto x = parse_double(t[k], problem);
+        if (!x || !std::isfinite(*x)) lines.fail("expected a finite number, got \"" + std::string(t[k]) + "\" (" + problem + ")");
+        if (k < 3) p[static_cast<int>(k)] = *x;
       }
+      p = scale * p + translate;
+      if (!within_bounds(p)) lines.fail("a vertex outside ±1e15 scene units once scaled and translated");
+      v.push_back(p);
+    } else if (tag == "f") {
+      idx.clear();
+      for (std::string_view entry : tokens(rest)) idx.push_back(face_vertex(lines, entry, v.size()));
+      if (idx.size() < 3) lines.fail("expected a face of at least 3 vertices, got " + std::to_string(idx.size()));
       for (std::size_t k = 2; k < idx.size(); ++k) {
-        const Vec3& a = v[static_cast<std::size_t>(idx[0])];
-        const Vec3& b = v[static_cast<std::size_t>(idx[k - 1])];
-        const Vec3& c = v[static_cast<std::size_t>(idx[k])];
-        if (length_squared(cross(b - a, c - a)) == 0.0)
-          throw SceneError(file.string() + ":" + std::to_string(line_no) + ": degenerate triangle");
-        out.push_back(Triangle::from_vertices(a, b, c));
+        const Vec3& a = v[idx[0]];
+        const Vec3& b = v[idx[k - 1]];
+        const Vec3& c = v[idx[k]];
+        const Vec3 n = cross(b - a, c - a);
+        if (!(length(n) > 1e-12 * (length_squared(b - a) + length_squared(c - a)))) {
+          if (degenerate++ == 0) first_degenerate_line = lines.line();
+          continue;
+        }
+        mesh.triangles.push_back(Triangle::from_vertices(a, b, c));
       }
     }
   }
-  return out;
+  if (degenerate > 0)
+    mesh.warnings.push_back(file.string() + ": " + std::to_string(degenerate) +
+                            " zero-area triangle(s) skipped (the first at line " + std::to_string(first_degenerate_line) + ")");
+  return mesh;
 }
 
 }  // namespace lumiflow::render

@@ -1,64 +1,140 @@
 // NRenderer .scn importer (framework-facts §1.1): Begin Material/Model/Light … End blocks,
 // one record per line; Scale is parsed and ignored and lights are not translated, as in
 // NRenderer.
+//
+// Numbers: NRenderer reads them with `stream >> float`, where a failed read gives 0 and
+// fails the rest of the line. Here a value is read as that read gives it when it succeeds
+// (single precision, correctly rounded) and anything else is an error naming the line and
+// what was expected, with one exception kept on purpose, the comma quirk: a comma ends the
+// values of its line (they read as 0), as in NRenderer, unless the quirk is turned off (then
+// commas separate values). The values after such a comma are still checked to be numbers.
 #include <algorithm>
+#include <cmath>
 #include <map>
-#include <sstream>
+#include <string_view>
+#include <vector>
 
+#include "render/limits.h"
+#include "render/scene/number_text.h"
 #include "render/scene/scene_io.h"
 
 namespace lumiflow::render {
 namespace {
 
+// One record's text after its key, read left to right: words (names) and numbers.
+class ScnLine {
+ public:
+  explicit ScnLine(std::string_view text) : rest_(text) {}
+  // The next whitespace-separated word ("" at the end of the line).
+  std::string_view word() { return take(" \t"); }
+  // The next number's text: up to whitespace or a comma ("" at a comma or the end).
+  std::string_view number_text() { return take(" \t,"); }
+  bool at_comma() {
+    skip_space();
+    return !rest_.empty() && rest_[0] == ',';
+  }
+  std::string_view rest() {
+    skip_space();
+    return rest_;
+  }
+
+ private:
+  void skip_space() {
+    const auto first = rest_.find_first_not_of(" \t");
+    rest_.remove_prefix(first == std::string_view::npos ? rest_.size() : first);
+  }
+  std::string_view take(const char* stops) {
+    skip_space();
+    const std::string_view w = rest_.substr(0, std::min(rest_.find_first_of(stops), rest_.size()));
+    rest_.remove_prefix(w.size());
+    return w;
+  }
+  std::string_view rest_;
+};
+
 class ScnReader {
  public:
   ScnReader(std::string label, const SceneLoadOptions& o) : label_(std::move(label)), opt_(o) {}
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw SceneError(label_ + ":" + std::to_string(line_no_) + ": " + what);
+  [[noreturn]] void fail(const std::string& what) const { fail_at(line_no_, what); }
+  [[noreturn]] void fail_at(int line, const std::string& what) const {
+    throw SceneError(label_ + ":" + std::to_string(line), "", what);
+  }
+  void warn(int line, const std::string& what) {
+    scene_.warnings.push_back(label_ + ":" + std::to_string(line) + ": " + what);
   }
 
-  // Reads n floats the way NRenderer does: `stream >> float`; a failed read gives 0 and
-  // leaves the stream failed, so the rest of the line is 0 as well.
-  Vec3 floats3(std::istringstream& ls) {
-    Vec3 v;
-    for (int i = 0; i < 3; ++i) {
-      float x = 0.0f;
-      ls >> x;
-      if (ls.fail()) x = 0.0f;
-      v[i] = x;
+  // `n` numbers after `key`, then up to `optional` more that are checked and ignored (the
+  // alpha of an RGBA). Each is a decimal number within single precision. A comma fails
+  // NRenderer's stream: that value and the rest read as 0 (the comma quirk; with the quirk
+  // off the commas were replaced by spaces before). Anything else after the numbers is an
+  // error, except after such a comma, where NRenderer stops reading: what is there must
+  // still be numbers.
+  std::vector<double> numbers(ScnLine& line, const std::string& key, int n, int optional = 0) {
+    std::vector<double> out;
+    bool stream_failed = false;
+    for (int i = 0; i < n + optional; ++i) {
+      double x = 0.0;
+      if (!stream_failed) {
+        const std::string_view text = line.number_text();
+        if (text.empty() && line.at_comma()) {
+          stream_failed = true;
+        } else if (text.empty()) {
+          if (i < n) fail("expected " + std::to_string(n) + " numbers after " + key + ", got " + std::to_string(i));
+          break;
+        } else {
+          x = checked_float(text, key);
+        }
+      }
+      if (i < n) out.push_back(x);
     }
-    return v;
+    const std::string_view rest = line.rest();
+    if (!rest.empty() && !stream_failed && rest[0] != ',')
+      fail("expected " + std::to_string(n) + (optional ? " or " + std::to_string(n + optional) : std::string()) +
+           " numbers after " + key + ", got more: \"" + std::string(rest) + "\"");
+    ScnLine unread(rest);
+    while (true) {
+      const std::string_view text = unread.number_text();
+      if (text.empty() && !unread.at_comma()) break;
+      if (text.empty()) unread = ScnLine(unread.rest().substr(1));  // past the comma
+      else checked_float(text, key);
+    }
+    return out;
   }
-  double float1(std::istringstream& ls) {
-    float x = 0.0f;
-    ls >> x;
-    if (ls.fail()) x = 0.0f;
-    return x;
+  double checked_float(std::string_view text, const std::string& key) const {
+    std::string problem;
+    const auto v = parse_float(text, problem);
+    if (!v) fail("expected a number after " + key + ", got \"" + std::string(text) + "\" (" + problem + ")");
+    return *v;
   }
+  Vec3 vec3(ScnLine& t, const std::string& key, int optional = 0) {
+    const std::vector<double> v = numbers(t, key, 3, optional);
+    return {v[0], v[1], v[2]};
+  }
+  double number1(ScnLine& t, const std::string& key) { return numbers(t, key, 1)[0]; }
 
   Scene parse(const std::string& text) {
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
+    std::size_t start = 0;
+    while (start < text.size()) {
+      std::size_t end = text.find('\n', start);
+      if (end == std::string::npos) end = text.size();
+      std::string line = text.substr(start, end - start);
+      start = end + 1;
       ++line_no_;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       const auto first = line.find_first_not_of(" \t");
       if (first == std::string::npos || line[first] == '#') continue;
       if (line.find(',') != std::string::npos) {
         if (opt_.nrenderer_comma_quirk)
-          scene_.warnings.push_back(label_ + ":" + std::to_string(line_no_) + ": comma in \"" + line +
-                                    "\": read as NRenderer does (the value after the comma becomes 0)");
+          warn(line_no_, "comma in \"" + line + "\": read as NRenderer does (the value after the comma becomes 0)");
         else {
-          scene_.warnings.push_back(label_ + ":" + std::to_string(line_no_) + ": comma in \"" + line +
-                                    "\": treated as a separator (NRenderer would read 0 after it)");
+          warn(line_no_, "comma in \"" + line + "\": treated as a separator (NRenderer would read 0 after it)");
           std::replace(line.begin(), line.end(), ',', ' ');
         }
       }
-      std::istringstream ls(line);
-      std::string key;
-      ls >> key;
-      record(key, ls);
+      ScnLine t(line);
+      const std::string key(t.word());
+      record(key, t);
     }
     if (!block_.empty()) fail("missing End of block " + block_);
     if (scene_.primitives.empty()) fail("the scene has no objects");
@@ -71,13 +147,14 @@ class ScnReader {
     std::string name, material;
     std::map<std::string, Vec3> vec;
     std::map<std::string, double> num;
+    std::map<std::string, int> line_of;  // the line of each record
     int line = 0;
   };
 
-  void record(const std::string& key, std::istringstream& ls) {
+  void record(const std::string& key, ScnLine& t) {
     if (key == "Begin") {
       flush();
-      ls >> block_;
+      block_ = std::string(t.word());
       if (block_ != "Material" && block_ != "Model" && block_ != "Light") fail("unknown block \"" + block_ + "\"");
       return;
     }
@@ -87,40 +164,51 @@ class ScnReader {
       return;
     }
     if (block_.empty()) fail("\"" + key + "\" outside a Begin/End block");
-    if (block_ == "Material") return material_record(key, ls);
+    if (block_ == "Material") return material_record(key, t);
     if (block_ == "Model" && key == "Model") {
       flush();
       translation_ = Vec3(0.0);
       return;
     }
-    if (block_ == "Model" && key == "Translation") { translation_ = floats3(ls); return; }
-    if (block_ == "Model" && key == "Scale") { floats3(ls); return; }  // parsed, ignored (NRenderer)
+    if (block_ == "Model" && key == "Translation") {
+      translation_ = vec3(t, key);
+      if (!within(translation_)) fail("expected a Translation within ±1e15 scene units");
+      return;
+    }
+    if (block_ == "Model" && key == "Scale") { vec3(t, key); return; }  // parsed, ignored (NRenderer)
     static const char* shapes[] = {"Sphere", "Triangle", "Plane", "Point", "Area", "Directional", "Spot"};
     for (const char* s : shapes) {
       if (key == s) {
         flush();
         pending_.kind = key;
         pending_.line = line_no_;
-        ls >> pending_.name >> pending_.material;
+        pending_.name = std::string(t.word());
+        pending_.material = std::string(t.word());
         return;
       }
     }
     if (pending_.kind.empty()) fail("\"" + key + "\" before any object or light");
-    if (key == "R" || key == "HotSpot" || key == "Fallout") pending_.num[key] = float1(ls);
-    else pending_.vec[key] = floats3(ls);
+    pending_.line_of[key] = line_no_;
+    if (key == "R" || key == "HotSpot" || key == "Fallout") pending_.num[key] = number1(t, key);
+    else pending_.vec[key] = vec3(t, key);
   }
 
-  void material_record(const std::string& key, std::istringstream& ls) {
+  void material_record(const std::string& key, ScnLine& t) {
     if (key == "Material") {
       Material m;
-      unsigned type = 0;
-      ls >> m.name;
-      ls >> type;
+      m.name = std::string(t.word());
       if (m.name.empty()) fail("material without a name");
+      long long type = 0;  // absent: Lambertian (the course's files mostly omit it)
+      if (const std::string_view word = t.word(); !word.empty()) {
+        std::string problem;
+        const auto parsed = parse_integer(word, problem);
+        if (!parsed || *parsed < 0) fail("expected a material type number 0 to 4 after the name, got \"" + std::string(word) + "\"");
+        type = *parsed;
+      }
       static const MaterialKind kinds[] = {MaterialKind::Lambertian, MaterialKind::Phong, MaterialKind::Dielectric,
                                            MaterialKind::Conductor, MaterialKind::Phong};
       if (type > 4) fail("material type " + std::to_string(type) + " (custom) is not supported");
-      if (type == 4) scene_.warnings.push_back(label_ + ":" + std::to_string(line_no_) + ": Plastic read as Phong");
+      if (type == 4) warn(line_no_, "Plastic read as Phong");
       m.kind = kinds[type];
       if (m.kind == MaterialKind::Dielectric) m.ior = 1.0;  // NRenderer's template default
       if (scene_.find_material(m.name) >= 0) fail("material \"" + m.name + "\" defined twice");
@@ -130,71 +218,104 @@ class ScnReader {
     if (key != "Prop") fail("unknown material record \"" + key + "\"");
     if (scene_.materials.empty()) fail("Prop before any Material");
     Material& m = scene_.materials.back();
-    std::string prop, type;
-    ls >> prop >> type;
-    const bool is_vec = type == "RGB" || type == "Vec3" || type == "RGBA" || type == "Vec4";
-    const Vec3 v = is_vec ? floats3(ls) : Vec3(0.0);
-    const double x = is_vec ? 0.0 : float1(ls);
+    const std::string prop(t.word());
+    const std::string type(t.word());
+    if (prop == "diffuseMap" || type == "Texture") {
+      warn(line_no_, "textures ignored");
+      return;
+    }
+    const bool is_vec3 = type == "RGB" || type == "Vec3", is_vec4 = type == "RGBA" || type == "Vec4";
+    const bool is_scalar = type == "Float" || type == "Int";
+    if (!is_vec3 && !is_vec4 && !is_scalar)
+      fail("expected a property type (RGB, RGBA, Vec3, Vec4, Float, Int, Texture) after " + prop + ", got \"" + type + "\"");
+    const Vec3 v = is_scalar ? Vec3(0.0) : vec3(t, prop, is_vec4 ? 1 : 0);
+    const double x = is_scalar ? number1(t, prop) : 0.0;
     if (prop == "diffuseColor") m.diffuse = v;
     else if (prop == "specularColor") m.specular = v;
     else if (prop == "specularEx") m.exponent = x;
     else if (prop == "ior" || prop == "refractIndex") m.ior = x;
     else if (prop == "absorbed") m.tint = v;
     else if (prop == "reflect") m.reflect = v;
-    else if (prop == "diffuseMap") scene_.warnings.push_back(label_ + ":" + std::to_string(line_no_) + ": textures ignored");
     else fail("unknown material property \"" + prop + "\"");
     if (m.kind == MaterialKind::Dielectric && !(m.ior > 0)) fail("ior must be > 0");
   }
 
+  static bool within(const Vec3& p) {
+    for (int a = 0; a < 3; ++a)
+      if (!(std::fabs(p[a]) <= kMaxSceneCoordinate)) return false;
+    return true;
+  }
+  static bool has_direction(const Vec3& v) {
+    const double len = length(v);
+    return len > 0.0 && std::isfinite(len);
+  }
+
+  int line_of(const char* key) const {
+    auto it = pending_.line_of.find(key);
+    return it == pending_.line_of.end() ? pending_.line : it->second;
+  }
+  [[noreturn]] void fail_object(const char* key, const std::string& what) const {
+    fail_at(line_of(key), pending_.kind + " \"" + pending_.name + "\": " + what);
+  }
+
   Vec3 need(const char* key) {
     auto it = pending_.vec.find(key);
-    if (it == pending_.vec.end()) {
-      line_no_ = pending_.line;
-      fail(pending_.kind + " \"" + pending_.name + "\" has no " + key);
-    }
+    if (it == pending_.vec.end()) fail_at(pending_.line, pending_.kind + " \"" + pending_.name + "\" has no " + key);
     return it->second;
+  }
+  // A point of an object or light: finite and within the coordinate bound once translated.
+  Vec3 point(const char* key, const Vec3& translation) {
+    const Vec3 p = need(key) + translation;
+    if (!within(p)) fail_object(key, std::string(key) + " must lie within ±1e15 scene units (translated)");
+    return p;
+  }
+  Vec3 edge(const char* key) {
+    const Vec3 e = need(key);
+    if (!within(e)) fail_object(key, std::string(key) + " must lie within ±1e15 scene units");
+    return e;
   }
 
   int material() {
     const int id = scene_.find_material(pending_.material);
-    if (id < 0) {
-      line_no_ = pending_.line;
-      fail(pending_.kind + " \"" + pending_.name + "\": no material named \"" + pending_.material + "\"");
-    }
+    if (id < 0) fail_at(pending_.line, pending_.kind + " \"" + pending_.name + "\": no material named \"" + pending_.material + "\"");
     return id;
   }
 
   void flush() {
     if (pending_.kind.empty()) return;
-    const int saved = line_no_;
     const std::string& k = pending_.kind;
     if (k == "Sphere") {
       auto it = pending_.num.find("R");
-      if (it == pending_.num.end() || !(it->second > 0)) { line_no_ = pending_.line; fail("sphere \"" + pending_.name + "\" needs R > 0"); }
-      scene_.add_sphere({need("P") + translation_, it->second}, material());
+      if (it == pending_.num.end() || !(it->second > 0) || !(it->second <= kMaxSceneCoordinate))
+        fail_object("R", "needs a radius R > 0 (at most 1e15)");
+      scene_.add_sphere({point("P", translation_), it->second}, material());
     } else if (k == "Triangle") {
-      const Vec3 a = need("V1") + translation_, b = need("V2") + translation_, c = need("V3") + translation_;
-      if (length_squared(cross(b - a, c - a)) == 0.0) { line_no_ = pending_.line; fail("degenerate triangle \"" + pending_.name + "\""); }
+      const Vec3 a = point("V1", translation_), b = point("V2", translation_), c = point("V3", translation_);
+      if (!has_direction(cross(b - a, c - a))) fail_at(pending_.line, "degenerate triangle \"" + pending_.name + "\"");
       Triangle t = Triangle::from_vertices(a, b, c);
-      if (pending_.vec.count("N") && length(pending_.vec["N"]) > 0) t.normal = normalize(pending_.vec["N"]);
+      if (pending_.vec.count("N") && has_direction(pending_.vec["N"])) t.normal = normalize(pending_.vec["N"]);
       scene_.add_triangle(t, material());
     } else if (k == "Plane") {
-      const Vec3 u = need("U"), v = need("V");
-      if (length_squared(cross(u, v)) == 0.0) { line_no_ = pending_.line; fail("degenerate plane \"" + pending_.name + "\""); }
+      const Vec3 u = edge("U"), v = edge("V");
+      if (!has_direction(cross(u, v))) fail_at(pending_.line, "degenerate plane \"" + pending_.name + "\"");
       Vec3 n = pending_.vec.count("N") ? pending_.vec["N"] : cross(u, v);
-      if (length(n) == 0.0) n = cross(u, v);
-      scene_.add_parallelogram(Parallelogram::make(need("P") + translation_, u, v, n), material());
+      if (!has_direction(n)) n = cross(u, v);  // a zero N: the winding normal
+      scene_.add_parallelogram(Parallelogram::make(point("P", translation_), u, v, n), material());
     } else if (k == "Point") {
-      scene_.point_lights.push_back({need("IRV"), need("P")});
+      scene_.point_lights.push_back({need("IRV"), point("P", Vec3(0.0))});
     } else if (k == "Area") {
-      const Vec3 u = need("U"), v = need("V");
-      scene_.area_lights.push_back({need("IRV"), Parallelogram::make(need("P"), u, v, cross(u, v))});
+      const Vec3 u = edge("U"), v = edge("V");
+      if (!has_direction(cross(u, v))) fail_object("V", "U and V must span an area (they are parallel or zero)");
+      scene_.area_lights.push_back({need("IRV"), Parallelogram::make(point("P", Vec3(0.0)), u, v, cross(u, v))});
     } else if (k == "Directional") {
-      scene_.directional_lights.push_back({need("IRV"), normalize(need("D"))});
+      const Vec3 d = need("D");
+      if (!has_direction(d)) fail_object("D", "needs a non-zero direction D");
+      scene_.directional_lights.push_back({need("IRV"), normalize(d)});
     } else if (k == "Spot") {
-      scene_.warnings.push_back(label_ + ":" + std::to_string(pending_.line) + ": spot light ignored");
+      warn(pending_.line, "spot light ignored");
     }
-    line_no_ = saved;
+    if (scene_.primitives.size() > kMaxPrimitives)
+      fail_at(pending_.line, "more than " + std::to_string(kMaxPrimitives) + " primitives (the limit of one scene)");
     pending_ = Pending{};
   }
 
