@@ -1,7 +1,9 @@
-# Euler (grid smoke) suites: unit = grid pieces; physics = analytic oracles of the Poisson
-# solvers, the projection, advection, the full smoke step and the volume rendering.
+# Euler (grid smoke) suites: unit = grid pieces, hostile parameters and blow-up detection;
+# physics = analytic oracles of the Poisson solvers, the projection, advection, the full smoke
+# step and the volume rendering.
 lumiflow_add_test_suite(lumiflow_euler_unit_tests unit
-  grid_test.cpp)
+  grid_test.cpp
+  robustness_test.cpp)
 lumiflow_add_test_suite(lumiflow_euler_physics_tests physics
   poisson_test.cpp
   projection_test.cpp

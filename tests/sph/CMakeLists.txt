@@ -1,6 +1,7 @@
-# SPH suites: unit (neighbour search, kernels, EOS, parameters, the particle splatter),
+# SPH suites: unit (neighbour search, kernels, EOS, parameters, the particle splatter, hostile
+# parameters and blow-up detection),
 # physics (solver oracles).
 lumiflow_add_test_suite(lumiflow_sph_unit_tests unit
-  neighbors_test.cpp kernels_test.cpp eos_test.cpp params_test.cpp particle_render_test.cpp)
+  neighbors_test.cpp kernels_test.cpp eos_test.cpp params_test.cpp particle_render_test.cpp robustness_test.cpp)
 lumiflow_add_test_suite(lumiflow_sph_physics_tests physics
   wcsph_test.cpp hydrostatic_test.cpp)

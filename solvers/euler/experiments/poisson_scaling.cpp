@@ -9,8 +9,9 @@
 //   sizes_3d        [32, 64]        cells per axis in 3D (n × n × n)
 //   solvers         ["seed_jacobi", "sor", "cg", "mic_pcg", "mgpcg"]
 //   tolerance       1e-6        ‖r‖/‖b‖ target
-//   max_iterations  5000        cap for every solver except seed_jacobi (which stops at 50)
-//   warmup_steps    20
+//   max_iterations  5000        cap for every solver except seed_jacobi (which stops at 50); ≤ 1e6
+//   warmup_steps    20          ≤ 100000
+// The sizes of the run's dimension and the solvers must be non-empty lists of distinct entries.
 //
 // Outputs: series residual_<n>_<solver> (iteration, relative_residual): deterministic;
 // metrics iterations_<n>_<solver>, residual_<n>_<solver>, and over all sizes
@@ -40,17 +41,44 @@ struct ScalingParams {
 
   void read(ParamReader& r) {
     r.get("dim", dim).get("sizes", sizes).get("sizes_3d", sizes_3d).get("solvers", solvers).get("tolerance", tolerance);
-    r.get("max_iterations", max_iterations).get("warmup_steps", warmup_steps);
+    r.get_in("max_iterations", max_iterations, 1, 1000000).get_in("warmup_steps", warmup_steps, 1, 100000);
     r.check("dim", dim == 2 || dim == 3, "2 or 3");
+    // Each size and solver names metrics and series: an empty list would measure nothing, a
+    // repeated entry would write the same names twice.
+    const std::vector<int>& used = dim == 2 ? sizes : sizes_3d;
+    r.check(dim == 2 ? "sizes" : "sizes_3d", !used.empty() && distinct(used), "a non-empty list of distinct sizes");
     for (int n : sizes) r.check("sizes", n >= 8 && n <= 1024, "sizes from 8 to 1024");
     for (int n : sizes_3d) r.check("sizes_3d", n >= 8 && n <= 256, "sizes from 8 to 256");
     const auto& names = poisson_solver_names();
+    r.check("solvers", !solvers.empty() && distinct(solvers), "a non-empty list of distinct solver names");
     for (const auto& s : solvers)
       r.check("solvers", std::find(names.begin(), names.end(), s) != names.end(), "known Poisson solver names");
     r.check("tolerance", tolerance > 0 && tolerance < 1, "a relative residual in (0, 1)");
-    r.check("max_iterations", max_iterations > 0, "a positive integer");
-    r.check("warmup_steps", warmup_steps >= 1, "at least one step");
     r.finish();
+    if (dim == 2) estimate_memory<2>(r, *std::max_element(sizes.begin(), sizes.end()), "sizes");
+    else estimate_memory<3>(r, *std::max_element(sizes_3d.begin(), sizes_3d.end()), "sizes_3d");
+  }
+
+  template <class T>
+  static bool distinct(std::vector<T> v) {
+    std::sort(v.begin(), v.end());
+    return std::adjacent_find(v.begin(), v.end()) == v.end();
+  }
+
+  // The sizes run one after the other: the largest holds the plume solver, a second system,
+  // b and x, and the largest solver's storage; every residual series is kept (one row per
+  // iteration at most, each a std::vector of two doubles).
+  template <int Dim>
+  void estimate_memory(const ParamReader& r, int n, const std::string& key) const {
+    const IVec<Dim> cells(n);
+    double solver_bytes = 0;
+    for (const auto& s : solvers) solver_bytes = std::max(solver_bytes, poisson_solver_bytes<Dim>(s, cells));
+    const double bytes = SmokeSolver<Dim>::estimated_bytes(seed_scene<Dim>(cells), SmokeParams{}) +
+                         poisson_level_bytes<Dim>(cells) + 16 * padded_cell_count<Dim>(cells) + solver_bytes;
+    r.estimate_memory(key, bytes, "for the " + std::to_string(n) + "^" + std::to_string(Dim) + " systems and solvers");
+    const double series = static_cast<double>((dim == 2 ? sizes : sizes_3d).size() * solvers.size()) *
+                          (max_iterations + 2.0) * (40 + 2 * 8);
+    r.estimate_memory("max_iterations", series, "for the residual series");
   }
 };
 

@@ -3,10 +3,11 @@
 //
 // Parameters (defaults):
 //   scene          (required) scene file, experiments/scenes/euler/*.json (smoke/scene.h)
-//   steps          200     time steps
+//   steps          200     time steps (at most kMaxSteps)
 //   frames         []      steps (1..steps) at which to write images and frame metrics; the
-//                          last step is always a frame
-//   thread_counts  []      if given (e.g. [1, 2]): the whole run is repeated with each OpenMP
+//                          last step is always a frame, a step listed twice is one frame (at
+//                          most kMaxFrames)
+//   thread_counts  []      if given (e.g. [1, 2]; at most 16): the whole run is repeated with each OpenMP
 //                          thread count; per-phase timings for each go to the timings, and the
 //                          metric identical_bits says whether all runs gave the same bits
 //   volume_render  true    3D: images volume_f, an emission–absorption ray march of the density
@@ -26,6 +27,8 @@
 // green and Lambert-shaded, the grid box's edges grey), and a
 // one-channel raw density_final / slice_final for per-pixel goldens. Timings: seconds per phase,
 // per step, and per thread count.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,8 +47,9 @@ namespace {
 
 struct SmokeDriverParams {
   std::filesystem::path scene;
-  Json scene_json;
   int dim = 2;
+  Scene<2> scene2;  // the scene of the file's dimension
+  Scene<3> scene3;
   int steps = 200;
   std::vector<int> frames;
   std::vector<int> thread_counts;
@@ -55,23 +59,73 @@ struct SmokeDriverParams {
 
   void read(ParamReader& r) {
     r.require_path("scene", scene);
-    scene_json = load_scene_json(scene);
-    dim = scene_dimension(scene_json, scene);
-    if (dim == 2) {
-      read_scene<2>(scene_json, scene);
-    } else {
-      const Scene<3> sc = read_scene<3>(scene_json, scene);
-      volume.camera = default_volume_camera(sc.size, sc.cell_size);
-    }
-    r.get("steps", steps).get("frames", frames).get("thread_counts", thread_counts).get("volume_render", volume_render);
-    r.check("steps", steps > 0, "a positive number of steps");
+    const SceneFile file(scene, r);
+    dim = file.dim();
+    scene2 = file.scene2();
+    scene3 = file.scene3();
+    if (dim == 3) volume.camera = default_volume_camera(scene3.size, scene3.cell_size);
+    r.get_in("steps", steps, 1, kMaxSteps).get("frames", frames).get("thread_counts", thread_counts);
+    r.get("volume_render", volume_render);
+    r.check("frames", frames.size() <= kMaxFrames, "at most " + std::to_string(kMaxFrames) + " frames");
     for (int f : frames) r.check("frames", f >= 1 && f <= steps, "steps between 1 and `steps`");
+    r.check("thread_counts", thread_counts.size() <= 16, "at most 16 thread counts (each repeats the whole run)");
     for (int t : thread_counts) r.check("thread_counts", t >= 1 && t <= 64, "thread counts from 1 to 64");
     if (r.has("camera")) render::read_camera(r.child("camera"), volume.camera);
     smoke.read(r);
     r.finish();
+    if (dim == 2) check_sources<2>(file.reader());
+    else check_sources<3>(file.reader());
+    // Each frame once, in order, and the last step always.
     if (std::find(frames.begin(), frames.end(), steps) == frames.end()) frames.push_back(steps);
     std::sort(frames.begin(), frames.end());
+    frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+    if (dim == 2) estimate_memory<2>(file.reader(), r);
+    else estimate_memory<3>(file.reader(), r);
+  }
+
+  template <int Dim>
+  const Scene<Dim>& scene_of() const {
+    if constexpr (Dim == 2) return scene2;
+    else return scene3;
+  }
+
+  // A source face faster than max_speed would be a blow-up before the first step did anything:
+  // it is the scene's value that is wrong.
+  template <int Dim>
+  void check_sources(const ParamReader& scene_reader) const {
+    const Scene<Dim>& sc = scene_of<Dim>();
+    for (std::size_t i = 0; i < sc.sources.size(); ++i)
+      for (int a = 0; a < Dim; ++a)
+        if (!(std::abs(sc.sources[i].velocity[a]) <= smoke.max_speed))
+          throw scene_reader.fail(scene_reader.pointer_of("sources") + "/" + std::to_string(i) + "/velocity",
+                                  fmt::format("expected velocity components of at most max_speed ({:.6g}), got {:.6g}",
+                                              smoke.max_speed, sc.sources[i].velocity[a]));
+  }
+
+  // The solver and the final fields each run keeps (under the scene's "size"), the images of
+  // the frames (float RGB, kept until the case ends) and the per-step series rows (a std::vector
+  // of 9 doubles each).
+  template <int Dim>
+  void estimate_memory(const ParamReader& scene_reader, const ParamReader& r) const {
+    const Scene<Dim>& sc = scene_of<Dim>();
+    double cells = 1, faces = 0;
+    for (int a = 0; a < Dim; ++a) cells *= sc.size[a];
+    for (int a = 0; a < Dim; ++a) faces += cells / sc.size[a] * (sc.size[a] + 1.0);
+    std::string grid;
+    for (int a = 0; a < Dim; ++a) grid += (a ? " × " : "") + std::to_string(sc.size[a]);
+    const double final_fields = 8 * (cells + faces);
+    scene_reader.estimate_memory("size", SmokeSolver<Dim>::estimated_bytes(sc, smoke) + final_fields,
+                                 "for the " + grid + " grid and its " + smoke.projection.poisson.solver + " pressure solver");
+    if (!thread_counts.empty()) r.estimate_memory("thread_counts", final_fields, "for the repeated runs' final fields");
+    double frame_pixels = cells, final_pixels = cells;  // 2D: one pixel per cell
+    if constexpr (Dim == 3) {
+      frame_pixels = (double(sc.size[1]) + sc.size[0]) * sc.size[2] +
+                     (volume_render ? double(volume.camera.width) * volume.camera.height : 0.0);
+      final_pixels = double(sc.size[1]) * sc.size[2];
+    }
+    r.estimate_memory("frames", 12 * frame_pixels * static_cast<double>(frames.size()) + 4 * final_pixels,
+                      "for the images of " + std::to_string(frames.size()) + " frames");
+    r.estimate_memory("steps", (40.0 + 9 * 8) * steps, "for the per-step series");
   }
 };
 
@@ -185,7 +239,7 @@ RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, har
 
 template <int Dim>
 void run_dim(const SmokeDriverParams& p, harness::CaseContext& ctx) {
-  const Scene<Dim> scene = read_scene<Dim>(p.scene_json, p.scene);
+  const Scene<Dim>& scene = p.scene_of<Dim>();
   auto timings = [&](const RunResult<Dim>& r, const std::string& prefix) {
     for (int ph = 0; ph < kPhaseCount; ++ph)
       ctx.out.timing(prefix + "phase_" + phase_name(ph) + "_seconds_per_step", r.phase_seconds[static_cast<std::size_t>(ph)] / p.steps);

@@ -65,4 +65,27 @@ class Multigrid {
   int smoothing_ = 2;
 };
 
+// Bytes of the hierarchy Multigrid::build makes over a fine level of n cells (its coarsening
+// rule: an axis of ≥ 4 cells is halved, n_c = ⌈n/2⌉): every coarse level with its b and x
+// vectors, and per finer level the transfer's masks (allowed, interior) and index tables.
+template <int Dim>
+double multigrid_bytes(IVec<Dim> n) {
+  double bytes = 0;
+  while (true) {
+    IVec<Dim> nc = n;
+    bool any = false;
+    double indices = 0;
+    for (int a = 0; a < Dim; ++a) {
+      if (n[a] >= 4) {
+        nc[a] = (n[a] + 1) / 2;
+        any = true;
+      }
+      indices += 2.0 * 4 * n[a] + 4.0 * n[a];  // own, other; fine_planes (last axis at most)
+    }
+    if (!any) return bytes;
+    bytes += 2.0 * padded_cell_count<Dim>(n) + indices + poisson_level_bytes<Dim>(nc) + 16.0 * padded_cell_count<Dim>(nc);
+    n = nc;
+  }
+}
+
 }  // namespace lumiflow::euler

@@ -12,14 +12,14 @@ const std::vector<std::string>& poisson_solver_names() {
 }
 
 void PoissonParams::read(ParamReader& r) {
-  r.get("solver", solver).get("tolerance", tolerance).get("max_iterations", max_iterations).get("omega", omega);
+  r.get("solver", solver).get("tolerance", tolerance).get_in("max_iterations", max_iterations, 0, 1000000);
+  r.get("omega", omega);
   r.get("smoothing", smoothing);
   const auto& names = poisson_solver_names();
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + ("\"" + n + "\"");
   r.check("solver", std::find(names.begin(), names.end(), solver) != names.end(), "one of " + list);
   r.check("tolerance", tolerance > 0 && tolerance < 1, "a relative residual in (0, 1)");
-  r.check("max_iterations", max_iterations >= 0, "a non-negative integer (0 = solver default)");
   r.check("omega", omega >= 0 && omega < 2, "a relaxation factor in (0, 2), or 0 for the default");
   r.check("smoothing", smoothing >= 1 && smoothing <= 8, "1 to 8 sweeps");
 }

@@ -17,7 +17,8 @@
 //   solver          "mgpcg"
 //   tolerance       1e-6    stop when ‖b − Ap‖₂/‖b‖₂ ≤ tolerance (seed_jacobi: its own rule)
 //   max_iterations  0       0 = the solver's default (seed_jacobi 50, jacobi/rbgs/sor 20000,
-//                           cg/mic_pcg/mgpcg 2000)
+//                           cg/mic_pcg/mgpcg 2000); at most 1,000,000 (each is a sweep of the
+//                           grid in every step)
 //   omega           0       relaxation factor; 0 = the solver's default (see above)
 //   smoothing       2       mgpcg: red–black GS sweeps before and after the coarse correction
 //
@@ -31,6 +32,7 @@
 #include <vector>
 
 #include "core/param_reader.h"
+#include "euler/projection/multigrid.h"
 #include "euler/projection/poisson_system.h"
 
 namespace lumiflow::euler {
@@ -78,6 +80,21 @@ double relative_residual(const PoissonLevel<Dim>& A, const std::vector<double>& 
   A.residual(b, x, r);
   const double nb = norm2(b);
   return nb > 0 ? norm2(r) / nb : norm2(r);
+}
+
+// Bytes a solver holds for a system of n interior cells (for memory estimates before a run):
+// the CG family's four work vectors (pcg.h), MIC(0)'s preconditioner and scratch, mgpcg's
+// multigrid hierarchy, the Jacobi variants' second iterate, and the residual vector of the
+// final check.
+template <int Dim>
+double poisson_solver_bytes(const std::string& solver, const IVec<Dim>& n) {
+  const double padded = padded_cell_count<Dim>(n);
+  double bytes = 8 * padded;
+  if (solver == "cg" || solver == "mic_pcg" || solver == "mgpcg") bytes += 32 * padded;
+  if (solver == "mic_pcg") bytes += 16 * padded;
+  if (solver == "mgpcg") bytes += multigrid_bytes<Dim>(n);
+  if (solver == "jacobi" || solver == "seed_jacobi") bytes += 8 * padded;
+  return bytes;
 }
 
 // A zero right-hand side has the solution x = 0 (and ‖r‖/‖b‖ is undefined): the iterative

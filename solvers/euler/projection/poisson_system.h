@@ -353,4 +353,21 @@ PoissonLevel<Dim> build_fine_level(const IVec<Dim>& n, const std::vector<std::ui
   return L;
 }
 
+// Memory estimates before anything is allocated (the harness refuses a case that would not
+// fit): cells of the padded lattice, and the bytes of a PoissonLevel of n interior cells
+// (allocate(): diag, inv_diag, Dim link arrays, link_count, active and component per padded
+// cell; row_base and row_parity per row), in doubles so that no product overflows.
+template <int Dim>
+double padded_cell_count(const IVec<Dim>& n) {
+  double cells = 1;
+  for (int a = 0; a < Dim; ++a) cells *= n[a] + 2.0;
+  return cells;
+}
+template <int Dim>
+double poisson_level_bytes(const IVec<Dim>& n) {
+  double rows = 1;
+  for (int a = 1; a < Dim; ++a) rows *= n[a];
+  return padded_cell_count<Dim>(n) * (8 + 8 + 8.0 * Dim + 1 + 1 + 4) + rows * (8 + 1);
+}
+
 }  // namespace lumiflow::euler

@@ -45,6 +45,17 @@ class Projection {
   // solver calls it once before its first step, so that step times hold no setup.
   void prepare(const MacGrid<Dim>& grid);
 
+  // Bytes prepare() and project() hold for a grid of n cells, for the memory estimate before
+  // a run: the system, the solver's storage, b and p, the mask and a row maximum per row,
+  // and during the setup an index field and the flood fill's stack (8 bytes per cell each).
+  static double estimated_bytes(const IVec<Dim>& n, const ProjectionParams& params) {
+    double cells = 1, rows = 1;
+    for (int a = 0; a < Dim; ++a) cells *= n[a];
+    for (int a = 1; a < Dim; ++a) rows *= n[a];
+    return poisson_level_bytes<Dim>(n) + poisson_solver_bytes<Dim>(params.poisson.solver, n) +
+           16 * padded_cell_count<Dim>(n) + cells + 8 * rows + 16 * cells;
+  }
+
   const PoissonLevel<Dim>& system() const { return A_; }
   // Pressure of the last solve at cell c (0 in solids).
   double pressure(const IVec<Dim>& c) const { return p_[static_cast<std::size_t>(A_.padded(c))]; }

@@ -4,14 +4,20 @@
 //    "sources": [{"cell": [33, 0], "velocity": [0, 1], "density": 1.0, "temperature": 1.0}],
 //    "solids":  [{"lo": [25, 50], "hi": [74, 50]}]}
 //
-//   size       cells per axis (> 0); the last axis is "up" (y in 2D, z in 3D)
-//   cell_size  Δx (> 0, length units; the framework's 0.5)
-//   sources    cells whose density and temperature are set every step, and whose low faces on
-//              every axis get the velocity (framework-facts §2.4 updateSources)
+//   size       cells per axis (1 to kMaxCellsPerAxis, at most kMaxCells in all); the last axis
+//              is "up" (y in 2D, z in 3D)
+//   cell_size  Δx (1e-6 to 1e6 length units; the framework's 0.5)
+//   sources    cells whose density (0 to 1e6) and temperature (|T| ≤ 1e6) are set every step,
+//              and whose low faces on every axis get the velocity (|u| ≤ 1e6 per component;
+//              framework-facts §2.4 updateSources)
 //   solids     boxes of solid cells, inclusive bounds
+// At most kMaxSceneBoxes sources and as many solids. The limits keep every derived quantity
+// finite (h^Dim, u² h^Dim, the Boussinesq force) and the cell indices within int.
 // seed_scene() builds the framework's layouts (§2.4 createSolids) for any size, for the
 // benchmarks and the solver-scaling experiments.
 #pragma once
+#include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,6 +25,10 @@
 #include "euler/grid/field.h"
 
 namespace lumiflow::euler {
+
+inline constexpr int kMaxCellsPerAxis = 65536;
+inline constexpr double kMaxCells = 2147483647.0;  // 2^31 − 1: int cell coordinates and labels
+inline constexpr std::size_t kMaxSceneBoxes = 4096;
 
 template <int Dim>
 struct SmokeSource {
@@ -43,21 +53,33 @@ struct Scene {
   // Reads and checks a scene object (the "dim" key is read by the caller).
   void read(ParamReader& r) {
     r.require("size", size).get("cell_size", cell_size);
-    for (int a = 0; a < Dim; ++a) r.check("size", size[a] > 0, "positive cell counts");
+    double cells = 1;
+    for (int a = 0; a < Dim; ++a) {
+      r.check("size", size[a] > 0, "positive cell counts");
+      r.check("size", size[a] <= kMaxCellsPerAxis, "at most " + std::to_string(kMaxCellsPerAxis) + " cells per axis");
+      cells *= size[a];
+    }
+    r.check("size", cells <= kMaxCells, "at most 2147483647 cells in all");
     r.check("cell_size", cell_size > 0, "a positive cell size");
+    r.check("cell_size", cell_size >= 1e-6 && cell_size <= 1e6, "a cell size of 1e-6 to 1e6");
+
     auto inside = [&](const IVec<Dim>& c) {
       for (int a = 0; a < Dim; ++a)
         if (c[a] < 0 || c[a] >= size[a]) return false;
       return true;
     };
-    if (r.has("sources"))
-      for (ParamReader& s : r.children("sources")) {
-        SmokeSource<Dim> src;
-        s.require("cell", src.cell).get("velocity", src.velocity).get("density", src.density).get("temperature", src.temperature);
-        s.check("cell", inside(src.cell), "a cell inside the grid");
-        s.finish();
-        sources.push_back(src);
-      }
+    std::vector<ParamReader> source_readers = r.children("sources");  // kept: the solid check names the source
+    for (ParamReader& s : source_readers) {
+      SmokeSource<Dim> src;
+      s.require("cell", src.cell).get("velocity", src.velocity).get("density", src.density).get("temperature", src.temperature);
+      s.check("cell", inside(src.cell), "a cell inside the grid");
+      s.check("density", src.density >= 0 && src.density <= 1e6, "a smoke density of 0 to 1e6");
+      s.check("temperature", std::abs(src.temperature) <= 1e6, "a temperature of at most 1e6 in magnitude");
+      for (int a = 0; a < Dim; ++a)
+        s.check("velocity", std::abs(src.velocity[a]) <= 1e6, "velocity components of at most 1e6 in magnitude");
+      s.finish();
+      sources.push_back(src);
+    }
     if (r.has("solids"))
       for (ParamReader& s : r.children("solids")) {
         SolidBox<Dim> b;
@@ -68,11 +90,13 @@ struct Scene {
         s.finish();
         solids.push_back(b);
       }
-    for (const auto& src : sources)
-      for (const auto& b : solids) {
+    r.check("sources", sources.size() <= kMaxSceneBoxes, "at most " + std::to_string(kMaxSceneBoxes) + " sources");
+    r.check("solids", solids.size() <= kMaxSceneBoxes, "at most " + std::to_string(kMaxSceneBoxes) + " solid boxes");
+    for (std::size_t i = 0; i < sources.size(); ++i)
+      for (std::size_t k = 0; k < solids.size(); ++k) {
         bool in = true;
-        for (int a = 0; a < Dim; ++a) in = in && src.cell[a] >= b.lo[a] && src.cell[a] <= b.hi[a];
-        r.check("sources", !in, "sources outside the solids");
+        for (int a = 0; a < Dim; ++a) in = in && sources[i].cell[a] >= solids[k].lo[a] && sources[i].cell[a] <= solids[k].hi[a];
+        source_readers[i].check("cell", !in, "a source cell outside the solids (it is in solid box " + std::to_string(k) + ")");
       }
   }
 };

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "core/blowup.h"
 
 namespace lumiflow::euler {
@@ -14,8 +16,14 @@ void SmokeParams::read(ParamReader& r) {
   r.get("dt", dt).get("air_density", air_density).get("ambient_temperature", ambient_temperature);
   r.get("alpha", alpha).get("beta", beta).get("restrict_scalars", restrict_scalars).get("max_speed", max_speed);
   r.check("dt", dt > 0 && std::isfinite(dt), "a positive, finite time step");
+  r.check("dt", dt <= 1e3, "a time step of at most 1e3 s");
   r.check("air_density", air_density > 0, "a positive density");
+  r.check("air_density", air_density >= 1e-6 && air_density <= 1e6, "a density of 1e-6 to 1e6");
+  r.check("ambient_temperature", std::abs(ambient_temperature) <= 1e6, "a temperature of at most 1e6 in magnitude");
+  r.check("alpha", std::abs(alpha) <= 1e6, "a Boussinesq α of at most 1e6 in magnitude");
+  r.check("beta", std::abs(beta) <= 1e6, "a Boussinesq β of at most 1e6 in magnitude");
   r.check("max_speed", max_speed > 0, "a positive speed");
+  r.check("max_speed", max_speed <= 1e8, "a blow-up speed of at most 1e8 (above it no blow-up would be caught in time)");
   r.get("serial_cells", serial_cells);
   r.check("serial_cells", serial_cells >= -1, "a cell count, or -1 for the default");
   r.get_enum("scalar_interpolation", scalar_interpolation,
@@ -44,19 +52,46 @@ const char* phase_name(int phase) {
 }
 
 template <int Dim>
+double SmokeSolver<Dim>::estimated_bytes(const Scene<Dim>& scene, const SmokeParams& params) {
+  double cells = 1, faces = 0, solid_cells = 0;
+  for (int a = 0; a < Dim; ++a) cells *= scene.size[a];
+  for (int a = 0; a < Dim; ++a) faces += cells / scene.size[a] * (scene.size[a] + 1.0);
+  for (const SolidBox<Dim>& b : scene.solids) {
+    double v = 1;
+    for (int a = 0; a < Dim; ++a) v *= b.hi[a] - b.lo[a] + 1.0;
+    solid_cells += v;
+  }
+  solid_cells = std::min(solid_cells, cells);
+  const double grid = 8 * faces + 17 * cells;                 // MacGrid: faces, ρ and T, the solid mask
+  const double scratch = 16 * cells;                          // the scalar advection's destinations
+  const double solid_lists = 8 * (1 + 2 * Dim) * solid_cells;  // solid cells and the faces touching them
+  const double advection = params.advection.scheme == AdvectionScheme::SemiLagrangian ? 0.0
+                           : params.advection.scheme == AdvectionScheme::MacCormack ? 8 * cells
+                                                                                     : 24 * cells;  // back-traced copies
+  return 2 * grid + scratch + solid_lists + advection + Projection<Dim>::estimated_bytes(scene.size, params.projection);
+}
+
+template <int Dim>
 SmokeSolver<Dim>::SmokeSolver(const Scene<Dim>& scene, const SmokeParams& params)
     : p_(params),
       grid_(scene.size, scene.cell_size, params.ambient_temperature),
       old_(scene.size, scene.cell_size),
       projection_(params.projection),
       sources_(scene.sources) {
-  for (const SolidBox<Dim>& b : scene.solids)
-    for (std::ptrdiff_t id = 0; id < grid_.cell_count(); ++id) {
-      const IVec<Dim> c = grid_.density.coord(id);
-      bool in = true;
-      for (int a = 0; a < Dim; ++a) in = in && c[a] >= b.lo[a] && c[a] <= b.hi[a];
-      if (in) grid_.solid[static_cast<std::size_t>(id)] = 1;
+  // Each box marks its own cells (a loop over the whole grid per box would cost boxes × cells).
+  for (const SolidBox<Dim>& b : scene.solids) {
+    IVec<Dim> extent;
+    for (int a = 0; a < Dim; ++a) extent[a] = b.hi[a] - b.lo[a] + 1;
+    for (std::ptrdiff_t k = 0; k < volume<Dim>(extent); ++k) {
+      IVec<Dim> c;
+      std::ptrdiff_t rest = k;
+      for (int a = 0; a < Dim; ++a) {
+        c[a] = b.lo[a] + static_cast<int>(rest % extent[a]);
+        rest /= extent[a];
+      }
+      grid_.solid[static_cast<std::size_t>(grid_.cell_index(c))] = 1;
     }
+  }
   has_solids_ = grid_.has_solids();
   for (std::ptrdiff_t id = 0; id < grid_.cell_count(); ++id)
     if (grid_.solid[static_cast<std::size_t>(id)]) solid_cells_.push_back(id);
@@ -73,9 +108,9 @@ template <int Dim>
 void SmokeSolver<Dim>::check(const char* phase) const {
   if (!(last_max_speed_ <= p_.max_speed))
     throw BlowUpError(step_, phase,
-                      std::isfinite(last_max_speed_) ? "face speed " + std::to_string(last_max_speed_) + " exceeds max_speed " +
-                                                           std::to_string(p_.max_speed)
-                                                     : std::string("non-finite velocity"));
+                      std::isfinite(last_max_speed_)
+                          ? fmt::format("face speed {:.6g} exceeds max_speed {:.6g}", last_max_speed_, p_.max_speed)
+                          : std::string("non-finite velocity"));
 }
 
 // Phase 1 (framework-facts §2.4 updateSources): T, ρ_smoke and the low-face velocities of
@@ -181,7 +216,12 @@ SampleBox<Dim> SmokeSolver<Dim>::smoke_box() const {
     box.hi = max(box.hi, c);
   }
   if (box.hi[0] < 0) return {IVec<Dim>(0), IVec<Dim>(0)};
-  const int margin = static_cast<int>(std::ceil(last_max_speed_ * p_.dt / grid_.h)) + 2;
+  // The CFL distance in cells, bounded before the conversion (a box over the whole grid is
+  // all it can ask for; max_speed · dt / h can exceed any int).
+  int largest = 0;
+  for (int a = 0; a < Dim; ++a) largest = std::max(largest, grid_.n[a]);
+  const double cfl_cells = std::ceil(last_max_speed_ * p_.dt / grid_.h);
+  const int margin = static_cast<int>(cfl_cells < largest ? cfl_cells : largest) + 2;
   for (int a = 0; a < Dim; ++a) {
     box.lo[a] = std::max(0, box.lo[a] - margin);
     box.hi[a] = std::min(grid_.n[a], box.hi[a] + margin + 1);
@@ -273,10 +313,14 @@ StepStats SmokeSolver<Dim>::step() {
   });
   timed(kAdvectScalars, [&] {
     advect_scalars();
+    // Both scalars: a non-finite temperature would reach the velocity only through the next
+    // step's buoyancy, which would then be blamed.
+    const double* rho = grid_.density.data.data();
+    const double* T = grid_.temperature.data.data();
     const double m = blocked_max(grid_.density.count(), [&](std::ptrdiff_t i) {
-      return std::isfinite(grid_.density.data[i]) ? 0.0 : 1.0;
+      return std::isfinite(rho[i]) && std::isfinite(T[i]) ? 0.0 : 1.0;
     }, 0.0);
-    if (m > 0) throw BlowUpError(step_, "advect_scalars", "non-finite smoke density");
+    if (m > 0) throw BlowUpError(step_, "advect_scalars", "non-finite smoke density or temperature");
   });
   ++step_;
   return st;

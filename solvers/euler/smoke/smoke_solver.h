@@ -21,7 +21,11 @@
 //   restrict_scalars      true   advect density/temperature only inside the smoke's bounding
 //                                box grown by the CFL distance + the stencil (exact: outside it
 //                                every departure stencil reads ambient values)
-//   max_speed             1e4    a face speed above this (or NaN) is a blow-up
+//   max_speed             1e4    a face speed above this (or NaN) is a blow-up (at most 1e8)
+// Limits: dt ≤ 1e3, air_density 1e-6 … 1e6, |ambient_temperature|, |alpha|, |beta| ≤ 1e6.
+// A blow-up is a BlowUpError(step, phase, cause): a face speed above max_speed or not finite
+// after the buoyancy or the projection, a non-finite density or temperature after the scalar
+// advection.
 //   serial_cells          −1     grids with at most this many cells step on one thread whatever
 //                                the thread count (same bits either way); −1: 16384 in 2D
 //                                (up to 128²), 0 in 3D. Measured on the 2-core machine
@@ -86,6 +90,9 @@ template <int Dim>
 class SmokeSolver {
  public:
   SmokeSolver(const Scene<Dim>& scene, const SmokeParams& params);
+  // The bytes a solver of this scene holds (two MAC grids, the advection's scratch fields, the
+  // solid lists, the projection), estimated before anything is allocated.
+  static double estimated_bytes(const Scene<Dim>& scene, const SmokeParams& params);
 
   StepStats step();
 

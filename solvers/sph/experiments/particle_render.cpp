@@ -34,12 +34,15 @@ PixelRect screen_rect(const render::Camera& cam, const SplatSphere& s) {
     t_hi = std::max(t_hi, pr.t);
   }
   // Pixel x has its centre at s = (x + ½)/W, row y at t = (H − 1 − y + ½)/H; one pixel of
-  // margin against rounding (the ray–sphere test decides).
+  // margin against rounding (the ray–sphere test decides). The bounds are clamped in floating
+  // point before the conversion: a sphere just in front of the camera plane projects to
+  // coordinates beyond any int (the rectangle is the same: empty or cut to the image).
+  auto pixel = [](double v, int lo, int hi) { return static_cast<int>(v > lo ? (v < hi ? v : hi) : lo); };
   PixelRect r;
-  r.x0 = std::max(0, static_cast<int>(std::floor(s_lo * W - 0.5)) - 1);
-  r.x1 = std::min(W - 1, static_cast<int>(std::ceil(s_hi * W - 0.5)) + 1);
-  r.y0 = std::max(0, static_cast<int>(std::floor(H - 0.5 - t_hi * H)) - 1);
-  r.y1 = std::min(H - 1, static_cast<int>(std::ceil(H - 0.5 - t_lo * H)) + 1);
+  r.x0 = pixel(std::floor(s_lo * W - 0.5) - 1, 0, W);
+  r.x1 = pixel(std::ceil(s_hi * W - 0.5) + 1, -1, W - 1);
+  r.y0 = pixel(std::floor(H - 0.5 - t_hi * H) - 1, 0, H);
+  r.y1 = pixel(std::ceil(H - 0.5 - t_lo * H) + 1, -1, H - 1);
   return r;
 }
 

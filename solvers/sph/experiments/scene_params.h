@@ -1,35 +1,114 @@
 // Reading a WCSPH configuration from an experiment: the scene file (key `scene`, a JSON
 // object of WcsphParams keys under experiments/scenes/sph/) first, then any WcsphParams key
 // given beside it in the experiment's params, which overrides the scene's value.
+//
+// The scene file is read by its own reader (lumiflow::load_json_file: bounded size and
+// nesting, syntax errors with line and column), which names the file in its errors, so a bad
+// value in it is reported as "<scene file>: <pointer inside it>: <what>". Its records are the
+// experiment reader's: the scene is a dependency of the case (part of its id) and the memory
+// estimated for keys it sets counts for the case.
 #pragma once
-#include <filesystem>
-#include <fstream>
+#include <fmt/format.h>
 
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/json_file.h"
+#include "core/parallel.h"
 #include "core/param_reader.h"
 #include "sph/wcsph/wcsph_params.h"
 
 namespace lumiflow::sph {
 
-inline WcsphParams read_scene_and_overrides(ParamReader& r) {
-  WcsphParams sim;
-  std::filesystem::path scene;
-  r.get_path("scene", scene);
-  if (!scene.empty()) {
-    std::ifstream in(scene);
-    Json j;
-    try {
-      j = Json::parse(in);
-    } catch (const std::exception& e) {
-      throw ParamError(r.pointer_of("scene"), "scene file " + scene.string() + " is not valid JSON: " + e.what());
+class SceneAndOverrides {
+ public:
+  // Reads the scene (checked on its own, so that its errors name the scene file), then the
+  // overrides of `r`, and checks the combination. `r` must outlive this object.
+  explicit SceneAndOverrides(ParamReader& r) : keys_(r) {
+    std::filesystem::path scene;
+    r.get_path("scene", scene);
+    if (!scene.empty()) {
+      scene_json_ = std::make_unique<Json>(load_json_file(scene));
+      scene_reader_.emplace(*scene_json_, "", scene.parent_path());
+      scene_reader_->set_source_file(scene);
+      scene_reader_->share_records_with(r);
+      params_.read_fields(*scene_reader_);
+      scene_reader_->finish();
+      params_.validate(*scene_reader_);
+      keys_ = KeySources(r, &*scene_reader_);
     }
-    ParamReader sr(j, scene.filename().string() + ":", scene.parent_path());
-    sim.read_fields(sr);
-    sr.finish();
-    sim.validate(sr);
+    params_.read_fields(r);
+    params_.validate(keys_);
   }
-  sim.read_fields(r);
-  sim.validate(r);
-  return sim;
+  SceneAndOverrides(const SceneAndOverrides&) = delete;
+  SceneAndOverrides& operator=(const SceneAndOverrides&) = delete;
+
+  const WcsphParams& params() const { return params_; }
+  // The reader of each key (the experiment's, or the scene file's when only it sets the key).
+  const KeySources& keys() const { return keys_; }
+
+ private:
+  WcsphParams params_;
+  std::unique_ptr<Json> scene_json_;  // the scene reader points into it
+  std::optional<ParamReader> scene_reader_;
+  KeySources keys_;
+};
+
+inline WcsphParams read_scene_and_overrides(ParamReader& r) { return SceneAndOverrides(r).params(); }
+
+// Longest list of times (frames, report times, time steps to try) a driver takes: each entry
+// is an image or a metric of the case.
+inline constexpr std::size_t kMaxTimes = 10000;
+
+// A number for messages: 6 significant digits.
+inline std::string short_number(double x) { return fmt::format("{:.6g}", x); }
+
+// The fewest steps a run of t_end takes with time step dt (the CFL rule can only make the
+// steps shorter than cfl h / c0, the bound at rest). Checked against kMaxSteps before the
+// step count is formed, so that it never overflows and t += dt always advances; the error
+// names `dt_key` (or the pressure key when the CFL bound is what makes the steps short).
+inline void check_step_count(const KeySources& keys, const WcsphParams& p, double dt, const std::string& dt_key,
+                             double t_end) {
+  const double c0 = std::sqrt(p.gamma * p.pressure_b() / p.rho0);
+  const double cfl_dt = p.cfl * p.h / c0;
+  const bool cfl_bound = p.time_step == TimeStepRule::Cfl && cfl_dt < dt;
+  const double step = cfl_bound ? cfl_dt : dt;
+  const double steps = t_end / step;
+  if (steps <= kMaxSteps) return;
+  if (cfl_bound) {
+    const std::string key = p.pressure_scale == PressureScale::Stiffness ? "stiffness" : "sound_speed";
+    keys.check(key, false,
+               "a speed of sound whose CFL step cfl h / c0 = " + short_number(cfl_dt) + " s covers t_end " +
+                   short_number(t_end) + " s in at most " + short_number(kMaxSteps) + " steps (it would take " +
+                   short_number(steps) + ")");
+  }
+  keys.check(dt_key, false,
+             "a time step of at least t_end / " + short_number(kMaxSteps) + " = " + short_number(t_end / kMaxSteps) +
+                 " s (t_end " + short_number(t_end) + " s at " + short_number(dt) + " s would take " +
+                 short_number(steps) + " steps)");
+}
+
+// Records the solver's memory under the keys that drive it (count_particles, wcsph_footprint):
+// the fluid particles under "spacing", the wall particles under "walls", the neighbour grid
+// under "h".
+inline void estimate_solver_memory(const SceneAndOverrides& in) {
+  const WcsphParams& p = in.params();
+  const WcsphCounts n = count_particles(p);
+  const WcsphFootprint f = wcsph_footprint(p.dim, n, max_threads());
+  in.keys().estimate_memory("spacing", f.fluid_bytes,
+                            "for the fluid particles and their neighbour lists (" + short_number(n.fluid) +
+                                " particles at spacing " + short_number(p.spacing) + " m, " +
+                                short_number(n.neighbours) + " neighbours each)");
+  if (f.wall_bytes > 0)
+    in.keys().estimate_memory("walls", f.wall_bytes,
+                              "for the wall particles (" + short_number(n.walls) + " at spacing " +
+                                  short_number(p.spacing) + " m)");
+  in.keys().estimate_memory("h", f.grid_bytes,
+                            "for the neighbour grid (" + short_number(n.grid_cells) + " cells of h = " +
+                                short_number(p.h) + " m over the container)");
 }
 
 }  // namespace lumiflow::sph

@@ -6,7 +6,7 @@
 //   any WcsphParams key     overrides the scene (see sph/wcsph/wcsph_params.h)
 //   t_end          2.0      simulated time, s
 //   sample_every   0.01     series sampling interval, s
-//   frames         []       times (s) of the frames written as images frame0, frame1, ...
+//   frames         []       times (s, ascending) of the frames written as images frame0, frame1, ...
 //   image_size     200      pixels of the longest side of a frame
 //   render         true     3D: also write render0, render1, ... at the frame times, the
 //                           particles as Lambert-shaded spheres through a pinhole camera
@@ -18,8 +18,10 @@
 //   sphere_radius  0.5      3D: sphere radius in particle spacings
 //   rest_speed     0.02     time_to_rest: first time after the kinetic-energy peak at which
 //                           the rms speed stays below this (m/s) until the end
-//   report_times   []       times (s) of the metrics ke_t<k>, density_error_t<k> (k = index)
-//   front_T        [1,2,3]  dam break only: dimensionless times of the metrics front_Z_T<k>
+//   report_times   []       times (s, ascending) of the metrics ke_t<k>, density_error_t<k> (k = index)
+//   front_T        [1,2,3]  dam break only: dimensionless times (ascending) of the metrics front_Z_T<k>
+// Limits: at most kMaxTimes entries per list, at most kMaxSteps time steps (t_end / dt, or
+// t_end / (cfl h / c0) with the CFL rule) and samples (t_end / sample_every).
 //
 // Outputs: images frame<k> (the side view of frames.h) and, in 3D, render<k> (the shaded
 // render); series `energy` (t, kinetic, density_error, density_max, min_pair, max_height);
@@ -29,6 +31,7 @@
 // above the floor, m); dam break (dam_a > 0): series `front` (T, Z) with Z = x_front/a,
 // T = t √(2g/a), and `column` (T, H) with H = column height at the left wall / (2a),
 // metrics front_Z_T<k>, residual_height. Timings: seconds per phase and per step.
+#include <algorithm>
 #include <cmath>
 
 #include "core/parallel.h"
@@ -55,7 +58,8 @@ struct WcsphRunParams {
   ParticleRenderParams particles;  // 3D only
 
   void read(ParamReader& r) {
-    sim = read_scene_and_overrides(r);
+    const SceneAndOverrides in(r);
+    sim = in.params();
     r.get("t_end", t_end).get("sample_every", sample_every).get("frames", frames).get("image_size", image_size);
     r.get("rest_speed", rest_speed).get("report_times", report_times).get("front_T", front_T);
     r.check("t_end", t_end > 0, "a positive simulated time in seconds");
@@ -75,9 +79,40 @@ struct WcsphRunParams {
     }
     if (r.has("camera")) render::read_camera(r.child("camera"), particles.camera);
     r.check("rest_speed", rest_speed > 0, "a positive speed");
-    for (double t : frames) r.check("frames", t >= 0 && t <= t_end, "frame times within [0, t_end]");
-    for (double t : report_times) r.check("report_times", t >= 0 && t <= t_end, "report times within [0, t_end]");
+    // Times in ascending order: each is taken when the run first reaches it.
+    check_times(r, "frames", frames, 0.0, t_end, "frame times within [0, t_end]");
+    check_times(r, "report_times", report_times, 0.0, t_end, "report times within [0, t_end]");
+    check_times(r, "front_T", front_T, 0.0, 1e300, "non-negative dimensionless times");
+    check_step_count(in.keys(), sim, sim.dt, "dt", t_end);
+    r.check("sample_every", t_end / sample_every <= kMaxSteps,
+            "a sampling interval of at least t_end / " + short_number(kMaxSteps) + " = " +
+                short_number(t_end / kMaxSteps) + " s");
+    estimate_memory(in, r);
     r.finish();
+  }
+
+  static void check_times(const ParamReader& r, const std::string& key, const std::vector<double>& times, double lo,
+                          double hi, const std::string& expected) {
+    r.check(key, times.size() <= kMaxTimes, "at most " + std::to_string(kMaxTimes) + " times");
+    r.check(key, std::is_sorted(times.begin(), times.end()), "times in ascending order");
+    for (double t : times) r.check(key, t >= lo && t <= hi, expected);
+  }
+
+  // The solver, and what the case keeps until it ends: the frames (and renders) as float
+  // RGB images, the series rows (a std::vector of doubles each).
+  void estimate_memory(const SceneAndOverrides& in, const ParamReader& r) const {
+    estimate_solver_memory(in);
+    const double frame_bytes = 3.0 * 4.0 * image_size * image_size;
+    const double render_bytes = sim.dim == 3 && shaded_render
+                                    ? (3.0 * 4.0 + 8.0 + 4.0) * particles.camera.width * particles.camera.height
+                                    : 0.0;
+    r.estimate_memory("frames", static_cast<double>(frames.size()) * (frame_bytes + render_bytes),
+                      "for " + std::to_string(frames.size()) + " frames of " + std::to_string(image_size) + " pixels");
+    const double samples = std::floor(t_end / sample_every) + 2;
+    const double row = 40.0;  // the vector's own 24 bytes and the allocator's 16
+    const double per_sample = row + 6 * 8.0 + (sim.dam_a > 0 ? 2 * (row + 2 * 8.0) : 0.0);
+    r.estimate_memory("sample_every", samples * per_sample,
+                      "for the series (" + short_number(samples) + " samples)");
   }
 };
 

@@ -4,7 +4,8 @@
 //
 // Parameters (defaults):
 //   scene, any WcsphParams key   as for wcsph_run
-//   dts        [0.0005, 0.001, 0.002, 0.004, 0.008]   time steps to try, s (ascending)
+//   dts        [0.0005, 0.001, 0.002, 0.004, 0.008]   time steps to try, s (ascending; at most
+//                       kMaxTimes of them, each ≤ 1e3 s and giving at most kMaxSteps steps)
 //   t_end      0.5      simulated time per try, s
 //
 // Outputs: series `stability` (dt, stable, blowup_step, ke_final, cfl = dt c0 / h);
@@ -27,11 +28,19 @@ struct WcsphStabilityParams {
   double t_end = 0.5;
 
   void read(ParamReader& r) {
-    sim = read_scene_and_overrides(r);
+    const SceneAndOverrides in(r);
+    sim = in.params();
     r.get("dts", dts).get("t_end", t_end);
     r.check("dts", !dts.empty() && std::is_sorted(dts.begin(), dts.end()), "an ascending list of time steps");
-    for (double d : dts) r.check("dts", d > 0, "positive time steps");
+    r.check("dts", dts.size() <= kMaxTimes, "at most " + std::to_string(kMaxTimes) + " time steps");
+    for (double d : dts) r.check("dts", d > 0 && d <= 1e3, "positive time steps of at most 1e3 s");
     r.check("t_end", t_end > 0, "a positive simulated time");
+    // Every try runs the fixed-step rule: at most kMaxSteps steps each (the count is formed
+    // only after this check, so it cannot overflow).
+    WcsphParams fixed = sim;
+    fixed.time_step = TimeStepRule::Fixed;
+    for (double d : dts) check_step_count(KeySources(r), fixed, d, "dts", t_end);
+    estimate_solver_memory(in);  // one try at a time
     r.finish();
   }
 };

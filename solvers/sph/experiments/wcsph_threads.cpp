@@ -4,9 +4,9 @@
 //
 // Parameters (defaults):
 //   scene, any WcsphParams key   as for wcsph_run
-//   steps      200     steps per run
+//   steps      200     steps per run (at most kMaxSteps, as warmup)
 //   warmup     20      steps before the timed ones (leave the initial lattice)
-//   threads    2       the parallel run's thread count
+//   threads    2       the parallel run's thread count (1 to 256)
 //
 // Outputs: metrics particles, pairs (neighbour pairs at the end), identical_bits (1 when the
 // positions and velocities of the two runs are equal bit for bit), kinetic_energy.
@@ -26,11 +26,14 @@ struct WcsphThreadsParams {
   int steps = 200, warmup = 20, threads = 2;
 
   void read(ParamReader& r) {
-    sim = read_scene_and_overrides(r);
-    r.get("steps", steps).get("warmup", warmup).get("threads", threads);
-    r.check("steps", steps > 0, "a positive number of steps");
-    r.check("warmup", warmup >= 0, "a non-negative number of steps");
-    r.check("threads", threads >= 1, "at least one thread");
+    const SceneAndOverrides in(r);
+    sim = in.params();
+    const int max_steps = static_cast<int>(kMaxSteps);
+    r.get_in("steps", steps, 1, max_steps).get_in("warmup", warmup, 0, max_steps).get_in("threads", threads, 1, 256);
+    // One solver at a time, and the end states of both runs (positions and velocities).
+    estimate_solver_memory(in);
+    const WcsphCounts n = count_particles(sim);
+    in.keys().estimate_memory("spacing", 2 * 2 * sim.dim * 8.0 * n.fluid, "for the end states of the two runs");
     r.finish();
   }
 };

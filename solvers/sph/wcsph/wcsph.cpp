@@ -1,5 +1,7 @@
 #include "sph/wcsph/wcsph.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,6 +47,14 @@ void for_each_chunk(std::size_t n, F&& f) {
                           [&](std::ptrdiff_t, std::ptrdiff_t b, std::ptrdiff_t e) {
                             f(static_cast<std::size_t>(b), static_cast<std::size_t>(e));
                           });
+}
+
+// A number for blow-up messages: 6 significant digits.
+std::string num(double x) { return fmt::format("{:.6g}", x); }
+
+// Per-chunk flags of a pass, OR-ed in chunk order after it (a check, never a result).
+bool any_set(const std::vector<std::uint8_t>& flags) {
+  return std::find(flags.begin(), flags.end(), std::uint8_t{1}) != flags.end();
 }
 
 }  // namespace
@@ -138,6 +148,11 @@ void Wcsph<Dim>::init(std::vector<V> x, std::vector<V> v) {
   const double fall = length(gravity_) * (box_hi_[up_axis_] - box_lo_[up_axis_]);
   const double c0 = eos_.sound_speed();
   energy_limit_ = p_.kinetic_limit * (kinetic_energy() + total_mass * fall + 0.5 * total_mass * c0 * c0);
+  // A non-finite limit would let any energy pass: WcsphParams::validate refuses such
+  // parameters, so this only guards direct construction.
+  if (!std::isfinite(energy_limit_) || !std::isfinite(fluid_.mass) || !std::isfinite(c0))
+    throw std::invalid_argument("sph: the particle mass, speed of sound or blow-up energy limit is not finite (" +
+                                num(fluid_.mass) + " kg, " + num(c0) + " m/s, " + num(energy_limit_) + " J)");
   dt_ = p_.dt;
 }
 
@@ -198,7 +213,9 @@ void Wcsph<Dim>::compute_density() {
   const V* xb = boundary_.x.data();
   const double* psi = boundary_.psi.data();
   double* rho_out = fluid_.rho.data();
+  std::vector<std::uint8_t> bad(chunk_count(fluid_.size()), 0);
   for_each_chunk(fluid_.size(), [&](std::size_t b, std::size_t e) {
+    bool chunk_bad = false;
     for (std::size_t i = b; i < e; ++i) {
       const V xi = x[i];
       double sum = w0;
@@ -207,8 +224,11 @@ void Wcsph<Dim>::compute_density() {
       if (walls)
         for (std::uint32_t k : boundary_nbr_.row(i)) rho += psi[k] * w.value(length(xi - xb[k]));
       rho_out[i] = rho;
+      chunk_bad |= !std::isfinite(rho);
     }
+    bad[b / chunk_size(fluid_.size())] = chunk_bad;
   });
+  if (any_set(bad)) throw BlowUpError(steps_, "density", "non-finite density");
 }
 
 // Eq. (19): p = B((ρ/ρ0)^γ − 1), and p/ρ² for Eq. (20).
@@ -218,13 +238,18 @@ void Wcsph<Dim>::compute_pressure() {
   const TaitEos eos = eos_;
   const double* rho = fluid_.rho.data();
   double *p_out = fluid_.p.data(), *p_rho2 = fluid_.p_rho2.data();
+  std::vector<std::uint8_t> bad(chunk_count(fluid_.size()), 0);
   for_each_chunk(fluid_.size(), [&](std::size_t b, std::size_t e) {
+    bool chunk_bad = false;
     for (std::size_t i = b; i < e; ++i) {
       const double p = eos.pressure(rho[i]);
       p_out[i] = p;
       p_rho2[i] = p / (rho[i] * rho[i]);
+      chunk_bad |= !std::isfinite(p_rho2[i]);  // (ρ/ρ0)^γ overflows first under a runaway compression
     }
+    bad[b / chunk_size(fluid_.size())] = chunk_bad;
   });
+  if (any_set(bad)) throw BlowUpError(steps_, "pressure", "non-finite pressure (the Tait pressure (ρ/ρ0)^γ overflowed)");
 }
 
 // a_i = g − m Σ_j (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij           Eq. (20) / m, ∇W by (21), (24) or (26)
@@ -249,7 +274,9 @@ void Wcsph<Dim>::compute_accelerations() {
   const V* xb = boundary_.x.data();
   const double* psi = boundary_.psi.data();
   V* a_out = fluid_.a.data();
+  std::vector<std::uint8_t> bad(chunk_count(fluid_.size()), 0);
   for_each_chunk(fluid_.size(), [&](std::size_t first, std::size_t last) {
+    bool chunk_bad = false;
     for (std::size_t i = first; i < last; ++i) {
       const V xi = x[i], vi = v[i];
       const double pi = p_rho2[i];
@@ -272,8 +299,11 @@ void Wcsph<Dim>::compute_accelerations() {
         a += ab;
       }
       a_out[i] = a;
+      chunk_bad |= !all_finite(a);
     }
+    bad[first / chunk_size(fluid_.size())] = chunk_bad;
   });
+  if (any_set(bad)) throw BlowUpError(steps_, "accelerations", "non-finite acceleration");
 }
 
 // Fixed dt (seed: 0.0016 in 2D, 0.002 in 3D) or the CFL bound dt ≤ λ h / (c0 + v_max)
@@ -304,7 +334,9 @@ void Wcsph<Dim>::choose_time_step() {
 //
 // Blow-up checks of the integrated state: NaN, runaway kinetic energy. They see the state
 // before the walls act, because a clamp wall would hide an explosion by stopping the
-// particles it throws out (the seed's "particles fly out").
+// particles it throws out (the seed's "particles fly out"). The energy limit is finite
+// (init); with gravity 1e300 it was not, and the clamped particles piled up at the floor in
+// a run that ended "normally": validate now bounds gravity and the other scales.
 //
 // Walls of the box:
 //  clamp      seed §三(三)7: a particle past a wall is put back at the wall + eps, and its
@@ -319,7 +351,8 @@ void Wcsph<Dim>::choose_time_step() {
 //
 // Then particles outside the box + margin. A blow-up stops the run with the step, the phase
 // and the cause (never half-written results), in this order: non-finite state, runaway
-// energy, particles out of the domain.
+// energy, particles out of the domain; all in phase "integrate" (the accelerations it
+// integrates were finite: the accelerations pass checks them).
 template <int Dim>
 void Wcsph<Dim>::integrate() {
   PhaseTimer t(phase_seconds_[kIntegrate]);
@@ -378,8 +411,8 @@ void Wcsph<Dim>::integrate() {
   }
   if (all.bad) throw BlowUpError(steps_, "integrate", "non-finite position, velocity or density");
   if (!(all.kinetic <= energy_limit_))
-    throw BlowUpError(steps_, "accelerations", "runaway kinetic energy " + std::to_string(all.kinetic) + " J > limit " +
-                                                   std::to_string(energy_limit_) + " J");
+    throw BlowUpError(steps_, "integrate", "runaway kinetic energy " + num(all.kinetic) + " J > limit " +
+                                               num(energy_limit_) + " J");
   wall_clamps_ += all.clamps;
   if (all.out) {
     // Name the first particle out (serial, only once the run is already lost).
@@ -388,10 +421,10 @@ void Wcsph<Dim>::integrate() {
       for (int a = 0; a < Dim; ++a)
         if (fluid_.x[i][a] < box_lo_[a] - margin_ || fluid_.x[i][a] > box_hi_[a] + margin_) {
           where = " (particle " + std::to_string(i) + ", axis " + std::to_string(a) + " at " +
-                  std::to_string(fluid_.x[i][a]) + " m, speed " + std::to_string(length(fluid_.v[i])) + " m/s)";
+                  num(fluid_.x[i][a]) + " m, speed " + num(length(fluid_.v[i])) + " m/s)";
           break;
         }
-    throw BlowUpError(steps_, "walls", "particles left the domain" + where);
+    throw BlowUpError(steps_, "integrate", "particles left the domain past the walls" + where);
   }
 }
 

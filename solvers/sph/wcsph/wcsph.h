@@ -17,6 +17,10 @@
 //                            domain check: particles outside the box + margin
 //                          then BlowUpError for the first failed check, in that order
 //
+// A blow-up is a BlowUpError(step, phase, cause) of the phase where it shows first: a
+// non-finite density, pressure or acceleration in its own pass, the checks of the integrated
+// state in "integrate".
+//
 // Every pass runs over the chunks of the neighbour rows, owner first (particle_loops.h), and
 // writes per-particle or per-chunk results only: the same bits for any thread count.
 #pragma once

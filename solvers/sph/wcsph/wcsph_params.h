@@ -60,6 +60,21 @@
 //                           in the grid's own order (x fastest), which the neighbour scans follow
 //                           (from a random order 7–11 % faster than Z-order, bench/sph
 //                           BM_WcsphStepDamBreak3D100kScrambled*)
+//
+// Limits (a value outside them is a ParamError naming its key; the run would be meaningless,
+// overflow an index type or exhaust the memory before it gets anywhere):
+//   spacing 1e-6 … 1e3 m, h ≤ 10 spacings (beyond, a 3D particle has > 4,000 neighbours),
+//   rho0 1e-3 … 1e6, gamma 1 … 20 (ratio^γ stays finite for any ratio a run survives to),
+//   stiffness ≤ 1e12 Pa (water: B = K/γ ≈ 3e8), sound_speed ≤ 1e6 m/s, |gravity| ≤ 1e6 m/s²
+//   per component, viscosity ≤ 1e6, dt ≤ 1e3 s, damping ≤ 1e6 /s, max_velocity ≤ 1e8 m/s,
+//   block velocities ≤ 1e4 m/s per component, kinetic_limit ≤ 1e6, boundary_layers ≤ 16,
+//   wall_eps ≤ h, dam and tank sizes ≤ 1e6 m;
+//   at most kMaxBlocks blocks, none overlapping another (coincident particles feel no force
+//   between them and would move as one); at most kMaxParticles fluid and as many wall
+//   particles (32-bit particle indices); the neighbour grid over the box and its margin at
+//   most kMaxGridCells cells of size h (32-bit cell indices); "framework" walls need a box
+//   wider than 2 (h + wall_eps) on every axis (the positions are clamped to that band).
+//   The derived sound speed, particle mass and blow-up energy limit must be finite.
 #pragma once
 #include <string>
 #include <vector>
@@ -76,6 +91,33 @@ enum class TimeStepRule { Fixed, Cfl };
 enum class WallModel { Clamp, Framework, Particles };
 enum class BoundaryVolume { Lattice, Akinci };
 enum class ReorderOrder { Morton, Cells };
+
+inline constexpr double kMaxParticles = 2147483647.0;  // 2^31 − 1: 32-bit indices, UINT32_MAX reserved
+inline constexpr double kMaxGridCells = 2147483647.0;
+inline constexpr int kMaxBlocks = 1024;
+inline constexpr double kMaxSupportRatio = 10.0;  // h / spacing
+// Time steps of one run: beyond 1e8 (a day at the fastest shipped step) the run is a typo,
+// and t / dt stays far below 2^53, so t += dt always advances.
+inline constexpr double kMaxSteps = 1e8;
+
+// Where each key of a WCSPH configuration was read: the experiment's parameters, or the scene
+// file's when the experiment does not set the key. A check or a memory estimate names the key
+// in the file that holds its value.
+class KeySources {
+ public:
+  explicit KeySources(const ParamReader& params, const ParamReader* scene = nullptr) : params_(&params), scene_(scene) {}
+  const ParamReader& of(const std::string& key) const {
+    return scene_ != nullptr && !params_->has(key) && scene_->has(key) ? *scene_ : *params_;
+  }
+  void check(const std::string& key, bool ok, const std::string& expected) const { of(key).check(key, ok, expected); }
+  void estimate_memory(const std::string& key, double bytes, std::string what) const {
+    of(key).estimate_memory(key, bytes, std::move(what));
+  }
+
+ private:
+  const ParamReader* params_;
+  const ParamReader* scene_;
+};
 
 struct FluidBlock {
   std::vector<double> lo, hi, velocity;
@@ -124,14 +166,34 @@ struct WcsphParams {
   // Reads the keys present (absent keys keep their values): called for the scene file and
   // then for the experiment's overrides. Does not call finish().
   void read_fields(ParamReader& r);
-  // Checks the combination (vector lengths, positive sizes, fluid inside the box), throwing
-  // ParamError with the key's pointer in `r`.
-  void validate(const ParamReader& r) const;
+  // Checks the combination (vector lengths, positive sizes, fluid inside the box, the limits
+  // above), throwing ParamError at the key in the file that set it.
+  void validate(const KeySources& keys) const;
+  void validate(const ParamReader& r) const { validate(KeySources(r)); }
   // B of Eq. (19).
   double pressure_b() const;
 };
 
 // The dam-break box and column, when dam_a > 0 (otherwise the params unchanged).
 WcsphParams resolve_geometry(const WcsphParams& p);
+
+// What a configuration builds, counted from its parameters before anything is allocated (in
+// doubles: the products of hostile parameters overflow any integer before the limit check).
+struct WcsphCounts {
+  double fluid = 0;        // fluid particles (fluid_blocks.h: floor(size/spacing) per axis)
+  double walls = 0;        // wall particles (akinci2012.h), 0 unless walls = "particles"
+  double grid_cells = 0;   // neighbour grid cells of size h over the box and its margin
+  double neighbours = 0;   // neighbours of a particle in the rest lattice (r < h)
+};
+WcsphCounts count_particles(const WcsphParams& p);
+
+// Peak bytes of a Wcsph<dim> for these counts with `threads` threads: the particle arrays,
+// the neighbour grids and lists, the wall particles (see wcsph_params.cpp for the items).
+struct WcsphFootprint {
+  double fluid_bytes = 0;  // particles, their grid entries and neighbour rows
+  double wall_bytes = 0;   // wall particles, their grid and the fluid's wall-neighbour rows
+  double grid_bytes = 0;   // the cell arrays of both neighbour grids
+};
+WcsphFootprint wcsph_footprint(int dim, const WcsphCounts& c, int threads);
 
 }  // namespace lumiflow::sph
