@@ -262,12 +262,6 @@ double default_max_memory_bytes() {
   return pages > 0 && page_size > 0 ? 0.8 * pages * page_size : 8e9;
 }
 
-std::string format_bytes(double bytes) {
-  if (bytes >= 1e9) return fmt::format("{:.1f} GB", bytes / 1e9);
-  if (bytes >= 1e6) return fmt::format("{:.1f} MB", bytes / 1e6);
-  return fmt::format("{:.0f} kB", bytes / 1e3);
-}
-
 namespace {
 
 // The number of cases of a sweep, or an error naming the axis at which it passes the limit
@@ -294,10 +288,9 @@ void check_memory(const Experiment& e, const Case& c, const MemoryEstimate& esti
   const double total = estimate.total();
   if (!(total > limits.max_memory_bytes)) return;
   const MemoryEstimate::Item& big = *estimate.largest();
-  const std::string message =
-      fmt::format("this case would need about {} ({} {}), over the memory limit of {} (--max-memory) (case {})",
-                  format_bytes(total), format_bytes(big.bytes), big.what, format_bytes(limits.max_memory_bytes),
-                  c.label);
+  MemoryEstimate at_limit = estimate;
+  at_limit.limit = limits.max_memory_bytes;
+  const std::string message = at_limit.over_limit() + " (case " + c.label + ")";
   if (!big.file.empty()) throw SpecError(big.file, big.pointer, message);
   throw SpecError(e.file, origins.resolve(big.pointer), message);
 }
@@ -374,6 +367,7 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
     // case's memory, which is checked before anything is allocated.
     try {
       ParamReader reader(c.params, "", e.file.parent_path());
+      reader.set_memory_limit(limits.max_memory_bytes);  // refused as soon as an estimate passes it
       solver->validate(reader);
       check_memory(e, c, reader.memory_estimate(), limits, case_origins);
       for (const auto& dep : reader.dependencies())

@@ -59,7 +59,6 @@ struct CaseLimits {
   double max_memory_bytes = default_max_memory_bytes();
   std::size_t max_cases = 100000;
 };
-std::string format_bytes(double bytes);  // "4.7 GB"
 
 // The cases at a scale ("quick" or "full"), each validated by the solver's reader (which
 // also estimates its memory: see ParamReader::estimate_memory). Labels are unique: two

@@ -2,6 +2,8 @@
 
 #include "core/atomic_file.h"
 
+#include <cstdio>
+
 namespace lumiflow {
 
 std::string describe_json(const Json& value) {
@@ -10,14 +12,35 @@ std::string describe_json(const Json& value) {
   return s;
 }
 
-ParamReader::ParamReader(const Json& object, std::string pointer, std::filesystem::path base_dir)
+ParamReader::ParamReader(const Json& object, std::string pointer, std::filesystem::path base_dir,
+                         std::filesystem::path source_file)
     : object_(&object),
       pointer_(std::move(pointer)),
       base_dir_(std::move(base_dir)),
+      source_file_(std::move(source_file)),
       dependencies_(std::make_shared<std::vector<std::filesystem::path>>()),
       memory_(std::make_shared<MemoryEstimate>()) {
   if (!object.is_object())
-    throw ParamError(pointer_.empty() ? "/" : pointer_, "expected an object, got " + describe_json(object));
+    throw fail(pointer_.empty() ? "/" : pointer_, "expected an object, got " + describe_json(object));
+}
+
+std::string format_bytes(double bytes) {
+  char text[32];
+  if (bytes >= 1e9) std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
+  else if (bytes >= 1e6) std::snprintf(text, sizeof text, "%.1f MB", bytes / 1e6);
+  else std::snprintf(text, sizeof text, "%.0f kB", bytes / 1e3);
+  return text;
+}
+
+std::string MemoryEstimate::over_limit() const {
+  const Item& big = *largest();
+  return "this case would need about " + format_bytes(total()) + " (" + format_bytes(big.bytes) + " " + big.what +
+         "), over the memory limit of " + format_bytes(limit) + " (--max-memory)";
+}
+
+void ParamReader::estimate_memory(const std::string& key, double bytes, std::string what) const {
+  memory_->items.push_back({pointer_of(key), std::move(what), bytes, source_file_});
+  if (memory_->limit > 0 && !(memory_->total() <= memory_->limit)) throw fail(pointer_of(key), memory_->over_limit());
 }
 
 std::string ParamReader::escape(const std::string& key) {

@@ -55,11 +55,14 @@ struct MemoryEstimate {
     std::filesystem::path file;  // set when the parameter came from a scene file
   };
   std::vector<Item> items;
+  double limit = 0;  // bytes; 0: no limit
   double total() const {
     double t = 0;
     for (const auto& i : items) t += i.bytes;
     return t;
   }
+  // "this case would need about 4.8 GB (4.7 GB the samples), over the memory limit of ..."
+  std::string over_limit() const;
   const Item* largest() const {
     const Item* best = nullptr;
     for (const auto& i : items)
@@ -76,6 +79,9 @@ inline const Json& member_or_empty(const Json& object, const std::string& key) {
   return it == object.end() ? empty : *it;
 }
 
+// "4.7 GB", "12.0 MB", "35 kB".
+std::string format_bytes(double bytes);
+
 // "<value>" as it appears in the JSON, shortened for error messages.
 std::string describe_json(const Json& value);
 
@@ -83,8 +89,11 @@ class ParamReader {
  public:
   // `base_dir` resolves relative file paths (the directory of the spec file).
   // The reader keeps a reference: `object` must outlive it (temporaries are refused).
-  explicit ParamReader(const Json& object, std::string pointer = "", std::filesystem::path base_dir = {});
-  explicit ParamReader(Json&&, std::string = "", std::filesystem::path = {}) = delete;
+  // `source_file`: the file `object` was read from, when it is not the spec (a scene file);
+  // errors, that of `object` not being an object included, then name it.
+  explicit ParamReader(const Json& object, std::string pointer = "", std::filesystem::path base_dir = {},
+                       std::filesystem::path source_file = {});
+  explicit ParamReader(Json&&, std::string = "", std::filesystem::path = {}, std::filesystem::path = {}) = delete;
 
   bool has(const std::string& key) const {
     known_.insert(key);
@@ -119,11 +128,13 @@ class ParamReader {
   // Value checks after reading, so the message names the key: r.check("dt", dt > 0, "a positive number").
   void check(const std::string& key, bool ok, const std::string& expected) const;
 
-  // Records `bytes` of the case's peak memory, driven by `key` (see MemoryEstimate).
-  void estimate_memory(const std::string& key, double bytes, std::string what) const {
-    memory_->items.push_back({pointer_of(key), std::move(what), bytes, source_file_});
-  }
+  // Records `bytes` of the case's peak memory, driven by `key` (see MemoryEstimate). Throws
+  // as soon as the total passes the limit, so that a reader can record an estimate before it
+  // loads a large file and never load it.
+  void estimate_memory(const std::string& key, double bytes, std::string what) const;
   const MemoryEstimate& memory_estimate() const { return *memory_; }
+  // The limit estimate_memory checks (0: none); shared with children and scene readers.
+  void set_memory_limit(double bytes) { memory_->limit = bytes; }
 
   // The file this reader's object came from, when it is not the spec (a scene file): errors
   // then name it. Children inherit it.

@@ -196,5 +196,32 @@ TEST(HostileInput, APfmHeaderLargerThanItsFileIsRefusedBeforeAllocating) {
   }
 }
 
+
+TEST(HostileInput, AMemoryEstimateOverTheLimitThrowsAtOnce) {
+  const Json j = Json::parse(R"({"mesh": "big.obj", "n": 3})");
+  ParamReader r(j);
+  r.set_memory_limit(1e9);
+  r.estimate_memory("n", 4e8, "the grid");
+  try {
+    r.estimate_memory("mesh", 7e8, "the mesh triangles");  // before the mesh would be loaded
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.pointer(), "/mesh");
+    EXPECT_EQ(e.message(),
+              "this case would need about 1.1 GB (700.0 MB the mesh triangles), over the memory limit of 1.0 GB "
+              "(--max-memory)");
+  }
+}
+
+TEST(HostileInput, AScenePartThatIsNotAnObjectNamesItsFile) {
+  const Json j = Json::parse("[1, 2, 3]");
+  try {
+    ParamReader r(j, "", "scenes", "scenes/block.json");
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.file(), fs::path("scenes/block.json"));
+  }
+}
+
 }  // namespace
 }  // namespace lumiflow

@@ -22,8 +22,7 @@ class SceneFile {
   // `parent` (the experiment's reader) must outlive this object.
   SceneFile(const std::filesystem::path& path, const ParamReader& parent)
       : json_(std::make_unique<Json>(load_json_file(path))) {
-    reader_.emplace(*json_, "", path.parent_path());
-    reader_->set_source_file(path);
+    reader_.emplace(*json_, "", path.parent_path(), path);
     reader_->share_records_with(parent);
     ParamReader& r = *reader_;
     r.require("dim", dim_);

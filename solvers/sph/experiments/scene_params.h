@@ -32,8 +32,7 @@ class SceneAndOverrides {
     r.get_path("scene", scene);
     if (!scene.empty()) {
       scene_json_ = std::make_unique<Json>(load_json_file(scene));
-      scene_reader_.emplace(*scene_json_, "", scene.parent_path());
-      scene_reader_->set_source_file(scene);
+      scene_reader_.emplace(*scene_json_, "", scene.parent_path(), scene);
       scene_reader_->share_records_with(r);
       params_.read_fields(*scene_reader_);
       scene_reader_->finish();
