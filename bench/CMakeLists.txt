@@ -1,5 +1,7 @@
-# Google Benchmark programs (build/bin/lumiflow-bench-*). Run them with scripts/bench.sh;
-# compare with a stored baseline with scripts/bench-compare.sh.
+# Google Benchmark programs (build/bin/lumiflow-bench-*), all built by the target
+# lumiflow-benchmarks. Run them with scripts/bench.sh (history: bench/history/), compare runs
+# with scripts/bench-compare.sh and two revisions with scripts/bench-ab.sh.
+add_custom_target(lumiflow-benchmarks)
 function(lumiflow_add_benchmark name)
   foreach(src IN LISTS ARGN)
     if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
@@ -7,8 +9,10 @@ function(lumiflow_add_benchmark name)
       return()
     endif()
   endforeach()
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE lumiflow_solvers benchmark::benchmark benchmark::benchmark_main)
+  # bench_main.cpp: Google Benchmark's main plus the build's provenance in the JSON context.
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/bench_main.cpp)
+  target_link_libraries(${name} PRIVATE lumiflow_solvers benchmark::benchmark)
+  add_dependencies(lumiflow-benchmarks ${name})
 endfunction()
 
 lumiflow_add_benchmark(lumiflow-bench-core core_bench.cpp)

@@ -49,7 +49,7 @@ void BM_DeterministicSum(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["elements"] = double(n);  // deterministic counter
 }
-BENCHMARK(BM_DeterministicSum)->Args({1 << 20, 1})->Args({1 << 20, 2});
+BENCHMARK(BM_DeterministicSum)->Args({1 << 20, 1})->Args({1 << 20, 2})->ArgNames({"n", "threads"});
 
 // What two threads can give on this machine, as the floor and ceiling of the grid steps'
 // speed-ups (README, "Why the grids do not scale"):
@@ -66,7 +66,7 @@ void BM_ForkJoin(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_ForkJoin)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForkJoin)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond);
 
 void BM_CoreRoundTrip(benchmark::State& state) {
   alignas(64) std::atomic<std::int64_t> ball{0};

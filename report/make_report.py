@@ -210,6 +210,13 @@ def main() -> int:
     parser.add_argument("--force", action="store_true", help="rebuild even when no input changed")
     args = parser.parse_args()
 
+    # The speed page (benchmark history, A/B results, peers): rebuilt every time, as its inputs
+    # are not in the stamp; a failure there is a warning, not a failed report.
+    try:
+        load_module(ROOT / "report" / "speed.py").build(ROOT / "bench" / "history", ROOT / "bench" / "peers.json", args.out)
+    except Exception:
+        print(f"report: warning: report/speed.py failed:\n{traceback.format_exc()}", file=sys.stderr)
+
     specs = shipped_specs(args.experiments)
     stamp_file = args.out / ".inputs-sha256"
     stamp = stamp_of(args.results, specs)
@@ -262,6 +269,7 @@ def main() -> int:
     page = (f"<!doctype html><html><head><meta charset=\"utf-8\"><title>lumiflow report</title><style>{STYLE}</style></head><body>"
             f"<h1>lumiflow report</h1><p class=\"meta\">Generated {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} from "
             f"{html.escape(str(args.results))}. Every figure is drawn from the run store by report/figures/&lt;experiment&gt;.py.</p>"
+            f"<p><a href=\"speed.html\">Speed</a>: benchmark history, A/B comparisons and peer ratios.</p>"
             f"<ul>{toc}</ul>{''.join(sections)}</body></html>")
     tmp = args.out / ".index.html.tmp"
     tmp.write_text(page)

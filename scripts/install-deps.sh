@@ -1,12 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian packages lumiflow needs, if any is missing (quiet when all are there).
+#   scripts/install-deps.sh            the build's packages
+#   scripts/install-deps.sh --anchors  ... and the optional speed anchors: Embree 3
+#                                      (libembree-dev), which bench/render times against
 set -euo pipefail
+anchors=0
+if [[ ${1:-} == --anchors ]]; then anchors=1; shift; fi
+(($# == 0)) || { echo "usage: scripts/install-deps.sh [--anchors]" >&2; exit 2; }
 packages=(
   cmake ninja-build g++ git
   googletest libgtest-dev libbenchmark-dev libbenchmark-tools
   nlohmann-json3-dev libvalijson-dev libeigen3-dev libstb-dev libcli11-dev libfmt-dev
   python3 python3-pandas python3-matplotlib python3-scipy
 )
+((anchors)) && packages+=(libembree-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

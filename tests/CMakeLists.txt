@@ -28,5 +28,8 @@ endif()
 add_subdirectory(golden)
 add_subdirectory(report)
 
-add_test(NAME scripts.bench_counters COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench_counters_test.py)
-set_tests_properties(scripts.bench_counters PROPERTIES LABELS "unit")
+# The benchmark tooling (scripts/bench*.py, report/speed.py), on synthetic Google Benchmark JSON.
+foreach(t bench_counters bench_history bench_stats bench_ab speed_page)
+  add_test(NAME scripts.${t} COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/${t}_test.py)
+  set_tests_properties(scripts.${t} PROPERTIES LABELS "unit")
+endforeach()

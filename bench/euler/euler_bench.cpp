@@ -188,7 +188,8 @@ void poisson_benchmark(benchmark::State& state, const std::string& solver, int s
     std::fill(x.begin(), x.end(), 0.0);
     st = s->solve(A, b, x);
   }
-  state.counters["iterations"] = st.iterations;
+  // Not "iterations": a counter of that name would overwrite the benchmark's own field in the JSON.
+  state.counters["solver_iterations"] = st.iterations;
   state.counters["relative_residual"] = st.relative_residual;
 }
 

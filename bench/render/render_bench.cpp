@@ -14,24 +14,12 @@
 #include "render/integrators/render.h"
 #include "render/sampling/sampling.h"
 #include "render/scene/scene_io.h"
+#include "sphere_scene.h"
 
 namespace lumiflow::render {
 namespace {
 
 const std::filesystem::path kScenes = std::filesystem::path(LUMIFLOW_SOURCE_DIR) / "experiments/scenes/render";
-
-Scene sphere_mesh_scene(Accel accel) {
-  Scene s;
-  Material m;
-  m.diffuse = Vec3(0.7);
-  s.add_material(m);
-  for (const Triangle& t : uv_sphere({0, 0, 0}, 1.0, 224, 224)) s.add_triangle(t, 0);
-  s.camera.position = {0, 0, -3};
-  s.camera.look_at = {0, 0, 0};
-  s.point_lights.push_back({Vec3(1.0), {2, 3, -3}});
-  s.prepare(accel);
-  return s;
-}
 
 // Scenes by index: 0 ray_cast_cornel, 1 path_tracing_cornel, 2 whitted_cornell, 3 sphere 100k.
 const Scene& scene(int which, Accel accel = Accel::Auto) {
@@ -252,24 +240,26 @@ void BM_WhittedSkips(benchmark::State& st) {
 BENCHMARK(BM_WhittedSkips)
     ->Args({1, 0, 0})->Args({1, 0, 1})->Args({1, 1, 0})->Args({1, 1, 1})
     ->Args({2, 0, 0})->Args({2, 0, 1})->Args({2, 0, 2})->Args({2, 1, 0})->Args({2, 1, 1})
-    ->Unit(benchmark::kMillisecond);
+    ->ArgNames({"scene", "variant", "skips"})->Unit(benchmark::kMillisecond);
 
 constexpr int kAuto = int(Accel::Auto), kBvh = int(Accel::Bvh), kNone = int(Accel::None);
 
 // Single-threaded ray benchmarks report rays per CPU-second (robust on a shared machine);
 // the frame benchmarks use wall-clock time (they run 1 or 2 threads).
-BENCHMARK(BM_PrimaryRays)->Args({0, kNone})->Args({0, kBvh})->Args({1, kNone})->Args({1, kBvh})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShadowRays)->Args({0, kAuto})->Args({1, kAuto})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SecondaryRays)->Args({1, kAuto})->Args({2, kAuto})->Args({3, kBvh})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PrimaryRays)
+    ->Args({0, kNone})->Args({0, kBvh})->Args({1, kNone})->Args({1, kBvh})->Args({3, kBvh})
+    ->ArgNames({"scene", "accel"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShadowRays)->Args({0, kAuto})->Args({1, kAuto})->Args({3, kBvh})->ArgNames({"scene", "accel"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SecondaryRays)->Args({1, kAuto})->Args({2, kAuto})->Args({3, kBvh})->ArgNames({"scene", "accel"})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AccelCrossover)
-    ->ArgsProduct({{4, 8, 12, 16, 24, 32, 64}, {kNone, kBvh}})->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{4, 8, 12, 16, 24, 32, 64}, {kNone, kBvh}})->ArgNames({"primitives", "accel"})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BvhBuild)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Frame)
     ->Args({0, 1, kAuto})->Args({0, 2, kAuto})->Args({0, 2, kNone})
     ->Args({1, 1, kAuto})->Args({1, 2, kAuto})
     ->Args({3, 1, kAuto})->Args({3, 2, kAuto})
     ->Args({2, 1, kAuto})->Args({2, 2, kAuto})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->ArgNames({"kind", "threads", "accel"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace lumiflow::render

@@ -53,7 +53,7 @@ void BM_NeighborSearch(benchmark::State& state) {
   state.counters["ns_per_particle"] =
       benchmark::Counter(static_cast<double>(p.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_NeighborSearch)->Args({30, 1})->Args({30, 2})->Args({47, 1})->Args({47, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NeighborSearch)->Args({30, 1})->Args({30, 2})->Args({47, 1})->Args({47, 2})->ArgNames({"n", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // experiments/scenes/sph/block2d_seed.json
 WcsphParams seed2d() {
@@ -194,19 +194,19 @@ void BM_WcsphStepDamBreak3D100kScrambledZOrder(benchmark::State& state) {
 void BM_WcsphStepDamBreak3D100kScrambledCellOrder(benchmark::State& state) {
   run_steps<3>(state, dambreak3d_100k(), 20, true, kCells);
 }
-BENCHMARK(BM_WcsphStepSeed2D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
-BENCHMARK(BM_WcsphStepSeed2DNoViscosity)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
-BENCHMARK(BM_WcsphStepSeed3D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
-BENCHMARK(BM_WcsphStepDamBreak3D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
-BENCHMARK(BM_WcsphStepDamBreak3D100k)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
-BENCHMARK(BM_WcsphStepSeed3DZOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
-BENCHMARK(BM_WcsphStepSeed3DCellOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
-BENCHMARK(BM_WcsphStepDamBreak3DZOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
-BENCHMARK(BM_WcsphStepDamBreak3DCellOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
-BENCHMARK(BM_WcsphStepDamBreak3D100kZOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
-BENCHMARK(BM_WcsphStepDamBreak3D100kCellOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
-BENCHMARK(BM_WcsphStepDamBreak3D100kScrambled)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
-BENCHMARK(BM_WcsphStepDamBreak3D100kScrambledZOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
-BENCHMARK(BM_WcsphStepDamBreak3D100kScrambledCellOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepSeed2D)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepSeed2DNoViscosity)->Arg(1)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepSeed3D)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3D)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3D100k)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepSeed3DZOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepSeed3DCellOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3DZOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3DCellOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_WcsphStepDamBreak3D100kZOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepDamBreak3D100kCellOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepDamBreak3D100kScrambled)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepDamBreak3D100kScrambledZOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+BENCHMARK(BM_WcsphStepDamBreak3D100kScrambledCellOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
 
 }  // namespace
