@@ -1,13 +1,14 @@
 # lumiflow: an experiment harness and test oracle for classic graphics algorithms.
 #
-# Architecture (one CMake library per folder):
-#   solvers/core    math, random numbers, images, JSON parameter reading, atomic files
-#   solvers/render  ray tracing (Whitted, roulette, dielectrics, path tracing)
-#   solvers/euler   grid smoke (MAC grid, advection, projection, Poisson solvers)
-#   solvers/sph     particle fluids (neighbour search, kernels, Tait EOS, walls)
-#   harness         experiment specs, sweeps, run store, goldens, progress, provenance
-#   app             the `lumiflow` command line
-#   tests, bench    GoogleTest suites (ctest) and Google Benchmark programs
+# Layers, each a CMake library that links only the layers below it (the build enforces it: a
+# family library cannot even find a harness header):
+#   solvers/core              lumiflow_core     math, random numbers, images, parameter reading
+#   solvers/view              lumiflow_view     rays, the camera, volume and particle renders
+#   solvers/render|euler|sph  lumiflow_<family> ray tracing, grid smoke, particle fluids
+#   harness                   lumiflow_harness  specs, sweeps, run store, goldens (needs core only)
+#   solvers/<family>/drivers  lumiflow_<family>_drivers  a family's solvers as the harness runs them
+#   app                       lumiflow          the command line and the registry of all drivers
+#   tests, bench              GoogleTest suites (ctest) and Google Benchmark programs
 cmake_minimum_required(VERSION 3.25)
 project(lumiflow VERSION 0.1.0 LANGUAGES CXX)
 
@@ -60,7 +61,14 @@ set(LUMIFLOW_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with pandas and matp
 include(cmake/BuildInfo.cmake)
 include(cmake/EmbedFiles.cmake)
 
+# A family's drivers: the family's library and the harness, nothing more.
+function(lumiflow_add_drivers name family_library)
+  add_library(${name} ${ARGN})
+  target_link_libraries(${name} PUBLIC ${family_library} lumiflow_harness)
+endfunction()
+
 add_subdirectory(solvers/core)
+add_subdirectory(solvers/view)
 add_subdirectory(harness)
 add_subdirectory(solvers/render)
 add_subdirectory(solvers/euler)

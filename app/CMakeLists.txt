@@ -1,6 +1,6 @@
 # The `lumiflow` command line (build/bin/lumiflow).
 add_library(lumiflow_solvers register_solvers.cpp)
-target_link_libraries(lumiflow_solvers PUBLIC lumiflow_render lumiflow_euler lumiflow_sph)
+target_link_libraries(lumiflow_solvers PUBLIC lumiflow_render_drivers lumiflow_euler_drivers lumiflow_sph_drivers)
 
 add_executable(lumiflow main.cpp)
 target_link_libraries(lumiflow PRIVATE lumiflow_solvers)

@@ -16,7 +16,7 @@
 #include <iostream>
 
 #include "app/register_solvers.h"
-#include "core/atomic_file.h"
+#include "core/read_file.h"
 #include "harness/build_info.h"
 #include "harness/free_cores.h"
 #include "harness/golden.h"

@@ -1,8 +1,8 @@
 #include "app/register_solvers.h"
 
-#include "euler/register.h"
-#include "render/register.h"
-#include "sph/register.h"
+#include "euler/drivers/register.h"
+#include "render/drivers/register.h"
+#include "sph/drivers/register.h"
 
 namespace lumiflow {
 harness::SolverRegistry make_registry() {

@@ -8,7 +8,7 @@
 
 #include "core/parallel.h"
 #include "core/rng.h"
-#include "core/sha256.h"
+#include "harness/sha256.h"
 #include "render/optics/fresnel.h"
 
 namespace {

@@ -5,12 +5,14 @@ lumiflow_embed_text(${CMAKE_BINARY_DIR}/generated/embedded_schemas.cpp lumiflow:
   ${LUMIFLOW_SCHEMAS})
 
 add_library(lumiflow_harness
+  atomic_file.cpp
   free_cores.cpp
   golden.cpp
   progress.cpp
   provenance.cpp
   run_store.cpp
   runner.cpp
+  sha256.cpp
   solver.cpp
   spec.cpp
   ${CMAKE_BINARY_DIR}/generated/embedded_schemas.cpp

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/atomic_file.h"
+#include "harness/atomic_file.h"
 #include "harness/build_info.h"
 
 namespace lumiflow::harness {

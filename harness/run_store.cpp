@@ -8,10 +8,10 @@
 #include <chrono>
 #include <ctime>
 
-#include "core/atomic_file.h"
+#include "harness/atomic_file.h"
 #include "core/blowup.h"
 #include "core/parallel.h"
-#include "core/sha256.h"
+#include "harness/sha256.h"
 #include "harness/build_info.h"
 
 namespace lumiflow::harness {

@@ -13,9 +13,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/atomic_file.h"
+#include "core/read_file.h"
 #include "core/json_file.h"
-#include "core/sha256.h"
+#include "harness/sha256.h"
 
 namespace lumiflow::harness {
 

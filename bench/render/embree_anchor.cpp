@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "render/scene/camera.h"
+#include "render/view_types.h"
 #include "sphere_scene.h"
 
 namespace lumiflow::render {

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "core/atomic_file.h"
+#include "core/read_file.h"
 
 namespace lumiflow {
 

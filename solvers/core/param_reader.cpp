@@ -1,6 +1,6 @@
 #include "core/param_reader.h"
 
-#include "core/atomic_file.h"
+#include "core/read_file.h"
 
 #include <cstdio>
 

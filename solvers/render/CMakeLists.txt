@@ -4,7 +4,7 @@
 #   scene/        camera, materials, lights, scene JSON reader, NRenderer .scn importer
 #   sampling/     hemisphere samplers and frames
 #   integrators/  ray cast, Whitted, path tracer, Russian roulette, the tile loop
-#   experiments/  the solver drivers the harness runs
+# and drivers/ (lumiflow_render_drivers: the solvers the harness runs, and their registration).
 add_library(lumiflow_render
   geometry/bvh.cpp
   scene/scene.cpp
@@ -13,11 +13,13 @@ add_library(lumiflow_render
   integrators/ray_cast.cpp
   integrators/whitted.cpp
   integrators/path_tracer.cpp
-  integrators/render.cpp
-  experiments/fresnel_curve.cpp
-  experiments/render_image.cpp
-  experiments/dielectric_compare.cpp
-  experiments/roulette_study.cpp
-  experiments/integrator_compare.cpp
-  register.cpp)
-target_link_libraries(lumiflow_render PUBLIC lumiflow_core lumiflow_harness)
+  integrators/render.cpp)
+target_link_libraries(lumiflow_render PUBLIC lumiflow_core lumiflow_view)
+
+lumiflow_add_drivers(lumiflow_render_drivers lumiflow_render
+  drivers/fresnel_curve.cpp
+  drivers/render_image.cpp
+  drivers/dielectric_compare.cpp
+  drivers/roulette_study.cpp
+  drivers/integrator_compare.cpp
+  drivers/register.cpp)

@@ -6,11 +6,12 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "view/camera.h"
+
 namespace lumiflow::render {
 
-// Image width or height in pixels (shipped: 32 to 500). 2^16 keeps pixel indices and the
-// tile count far inside their types; the memory estimate refuses large images long before.
-inline constexpr int kMaxImageSide = 1 << 16;
+// Image width or height in pixels (view::kMaxImageSide, 2^16; shipped: 32 to 500).
+using view::kMaxImageSide;
 
 // Samples per pixel, reference samples included (shipped: up to 1,024).
 inline constexpr int kMaxSamplesPerPixel = 1 << 20;
@@ -32,10 +33,9 @@ inline constexpr int kMaxWhittedLevelLog2 = 20;
 // Angles of the Fresnel curve (shipped: 91, 901); 2^20 is a spacing of 9e-5 degrees.
 inline constexpr int kMaxFresnelSamples = 1 << 20;
 
-// |coordinate| and sizes in scene units after every translation and scale (NRenderer's
-// scenes span about 10^3). Squared distances then stay below 10^31, far from overflow, and
-// every box bound is finite in single precision.
-inline constexpr double kMaxSceneCoordinate = 1e15;
+// |coordinate| and sizes in scene units after every translation and scale
+// (view::kMaxSceneCoordinate, 1e15).
+using view::kMaxSceneCoordinate;
 
 // Primitives of one scene (the shipped scenes hold 10 to 16; bench/render 10^5). Primitive
 // and BVH indices are 32-bit; 2^26 leaves them a factor 32 of headroom.

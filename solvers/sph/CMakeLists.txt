@@ -6,14 +6,16 @@
 #   boundary/   wall particles (Akinci 2012)
 #   scene/      fluid blocks to particles
 #   wcsph/      the weakly compressible SPH solver (Becker & Teschner 2007; seed §三(三)–(六))
-#   experiments/ the solver drivers the harness runs
+#   drivers/    lumiflow_sph_drivers: the solvers the harness runs, and their registration
 add_library(lumiflow_sph
-  register.cpp
   wcsph/wcsph.cpp
-  wcsph/wcsph_params.cpp
-  experiments/wcsph_run.cpp
-  experiments/particle_render.cpp
-  experiments/wcsph_stability.cpp
-  experiments/wcsph_threads.cpp)
-# lumiflow_render: the 3D particle renders use the renderer's camera.
-target_link_libraries(lumiflow_sph PUBLIC lumiflow_core lumiflow_harness lumiflow_render)
+  wcsph/wcsph_params.cpp)
+target_link_libraries(lumiflow_sph PUBLIC lumiflow_core)
+
+# lumiflow_view: the shaded particle renders of the 3D experiments.
+lumiflow_add_drivers(lumiflow_sph_drivers lumiflow_sph
+  drivers/wcsph_run.cpp
+  drivers/wcsph_stability.cpp
+  drivers/wcsph_threads.cpp
+  drivers/register.cpp)
+target_link_libraries(lumiflow_sph_drivers PUBLIC lumiflow_view)

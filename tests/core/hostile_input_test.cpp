@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/atomic_file.h"
+#include "core/read_file.h"
 #include "core/image.h"
 #include "core/json_file.h"
 #include "core/param_reader.h"

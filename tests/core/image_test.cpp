@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/atomic_file.h"
 
 namespace lumiflow {
 namespace {
@@ -18,7 +17,7 @@ TEST(Image, PfmRoundTripIsExact) {
     for (int x = 0; x < 5; ++x)
       for (int c = 0; c < 3; ++c) img.at(x, y, c) = 0.1f * float(x) + 1.7f * float(y) - 0.3f * float(c) + 1e-7f;
   const fs::path p = fs::temp_directory_path() / "lumiflow_image_test.pfm";
-  write_file_atomic(p, encode_pfm(img));
+  std::ofstream(p, std::ios::binary) << encode_pfm(img);
   const Image back = read_pfm(p);
   ASSERT_TRUE(back.same_shape(img));
   EXPECT_EQ(back.values(), img.values());  // bit-exact, rows in the right order
@@ -34,7 +33,7 @@ TEST(Image, PngHasSignature) {
 
 TEST(Image, TruncatedPfmIsAnErrorNamingTheFile) {
   const fs::path p = fs::temp_directory_path() / "lumiflow_truncated.pfm";
-  write_file_atomic(p, "PF\n4 4\n-1.0\nabc");
+  std::ofstream(p, std::ios::binary) << "PF\n4 4\n-1.0\nabc";
   try {
     read_pfm(p);
     FAIL();
@@ -42,20 +41,6 @@ TEST(Image, TruncatedPfmIsAnErrorNamingTheFile) {
     EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos);
   }
   fs::remove(p);
-}
-
-TEST(AtomicFile, ReplacesContentAndLeavesNoTemporaries) {
-  const fs::path dir = fs::temp_directory_path() / "lumiflow_atomic_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  write_file_atomic(dir / "a.txt", "first");
-  write_file_atomic(dir / "a.txt", "second");
-  EXPECT_EQ(read_file(dir / "a.txt"), "second");
-  int entries = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
-  EXPECT_EQ(entries, 1);
-  EXPECT_THROW(write_file_atomic(dir / "missing-dir" / "b.txt", "x"), std::runtime_error);
-  fs::remove_all(dir);
 }
 
 }  // namespace

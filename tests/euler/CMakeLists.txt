@@ -3,10 +3,15 @@
 # step and the volume rendering.
 lumiflow_add_test_suite(lumiflow_euler_unit_tests unit
   grid_test.cpp
-  robustness_test.cpp)
+  LINKS lumiflow_euler)
+# Hostile parameters through the drivers' readers, and the volume rendering of a grid.
+lumiflow_add_test_suite(lumiflow_euler_driver_tests unit
+  robustness_test.cpp
+  LINKS lumiflow_euler_drivers)
 lumiflow_add_test_suite(lumiflow_euler_physics_tests physics
   poisson_test.cpp
   projection_test.cpp
   advection_test.cpp
   smoke_test.cpp
-  volume_render_test.cpp)
+  volume_render_test.cpp
+  LINKS lumiflow_euler lumiflow_view)

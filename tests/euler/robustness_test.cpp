@@ -11,7 +11,7 @@
 
 #include "core/blowup.h"
 #include "core/param_reader.h"
-#include "euler/experiments/euler_solvers.h"
+#include "euler/drivers/euler_solvers.h"
 #include "euler/smoke/smoke_solver.h"
 #include "harness/solver.h"
 

@@ -1,4 +1,4 @@
-// Volume rendering oracles (euler/experiments/volume_render.h): a uniform-density box seen
+// Volume rendering oracles (view/volume_render.h): a uniform-density box seen
 // along an axis and along an oblique ray has transmittance exp(−σρL) for the chord length L;
 // the cell-by-cell march equals a fine Riemann sum of the optical depth; an empty grid shows
 // the background; a solid face is hit at its distance with its normal and shaded by Lambert;
@@ -9,9 +9,12 @@
 
 #include "core/parallel.h"
 #include "core/rng.h"
-#include "euler/experiments/volume_render.h"
+#include "euler/grid/mac_grid.h"
+#include "view/volume_render.h"
 
 namespace lumiflow::euler {
+
+using namespace lumiflow::view;  // the renders of solvers/view
 namespace {
 
 // 8 × 6 × 5 cells of 0.5: the box [0, 4] × [0, 3] × [0, 2.5].

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "core/atomic_file.h"
+#include "core/read_file.h"
 #include "core/param_reader.h"
 
 namespace {

@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "core/atomic_file.h"
+#include "harness/atomic_file.h"
 #include "core/rng.h"
 #include "harness/runner.h"
 #include "test_solvers.h"

@@ -7,7 +7,7 @@
 
 #include <sstream>
 
-#include "core/atomic_file.h"
+#include "harness/atomic_file.h"
 #include "harness/runner.h"
 #include "test_solvers.h"
 

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <thread>
 
-#include "core/atomic_file.h"
+#include "harness/atomic_file.h"
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "harness/solver.h"

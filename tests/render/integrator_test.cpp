@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "core/parallel.h"
-#include "core/stats.h"
+#include "support/stats.h"
 #include "render/integrators/render.h"
 #include "render/sampling/sampling.h"
 #include "render/scene/scene_io.h"

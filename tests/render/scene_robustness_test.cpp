@@ -11,9 +11,9 @@
 
 #include "harness/progress.h"
 #include "harness/spec.h"
-#include "render/experiments/render_solvers.h"
+#include "render/drivers/render_solvers.h"
 #include "render/integrators/render.h"
-#include "render/register.h"
+#include "render/drivers/register.h"
 #include "render/scene/number_text.h"
 #include "render/scene/scene_io.h"
 

@@ -2,6 +2,12 @@
 # parameters and blow-up detection),
 # physics (solver oracles).
 lumiflow_add_test_suite(lumiflow_sph_unit_tests unit
-  neighbors_test.cpp kernels_test.cpp eos_test.cpp params_test.cpp particle_render_test.cpp robustness_test.cpp)
+  neighbors_test.cpp kernels_test.cpp eos_test.cpp
+  LINKS lumiflow_sph)
+# Parameters and hostile input through the drivers' readers, and the particle renders.
+lumiflow_add_test_suite(lumiflow_sph_driver_tests unit
+  params_test.cpp particle_render_test.cpp robustness_test.cpp
+  LINKS lumiflow_sph_drivers)
 lumiflow_add_test_suite(lumiflow_sph_physics_tests physics
-  wcsph_test.cpp hydrostatic_test.cpp)
+  wcsph_test.cpp hydrostatic_test.cpp
+  LINKS lumiflow_sph)

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "core/param_reader.h"
-#include "sph/experiments/scene_params.h"
+#include "sph/drivers/scene_params.h"
 #include "sph/wcsph/wcsph.h"
 
 namespace lumiflow::sph {

@@ -1,4 +1,4 @@
-// The particle splatter (sph/experiments/particle_render.h): a sphere on the viewing axis
+// The particle splatter (view/particle_render.h): a sphere on the viewing axis
 // covers exactly the pixels whose centres lie in its projected disc (radius tan(asin(R/D)) on
 // the image plane); it is brightest where its normal faces the light and ambient-dark where it
 // faces away; the nearer of two overlapping spheres wins in either order, at its exact depth;
@@ -11,13 +11,15 @@
 
 #include "core/parallel.h"
 #include "core/rng.h"
-#include "sph/experiments/particle_render.h"
+#include "view/particle_render.h"
 
 namespace lumiflow::sph {
+
+using namespace lumiflow::view;  // the renders of solvers/view
 namespace {
 
-render::CameraDesc axis_camera(int size = 101) {
-  render::CameraDesc c;
+view::CameraDesc axis_camera(int size = 101) {
+  view::CameraDesc c;
   c.position = {0.0, 0.0, 5.0};
   c.look_at = {0.0, 0.0, 0.0};
   c.up = {0.0, 1.0, 0.0};
@@ -33,7 +35,7 @@ SplatShading no_container() {
 }
 
 TEST(ParticleRender, SphereOnTheAxisCoversItsProjectedDisc) {
-  const render::CameraDesc cam = axis_camera();
+  const view::CameraDesc cam = axis_camera();
   const double R = 0.25, D = 5.0;
   const SplatImage im = splat_spheres({{Vec3(0.0), R, Vec3{0.2, 0.4, 0.9}}}, cam, no_container());
   // Image-plane radius of the silhouette, and the plane coordinates of a pixel centre.
@@ -60,7 +62,7 @@ TEST(ParticleRender, SphereOnTheAxisCoversItsProjectedDisc) {
 }
 
 TEST(ParticleRender, BrightestWhereTheNormalFacesTheLight) {
-  const render::CameraDesc cam = axis_camera();
+  const view::CameraDesc cam = axis_camera();
   const double R = 0.25;
   const Vec3 colour{0.2, 0.4, 0.9};
   SplatShading sh = no_container();
@@ -76,7 +78,7 @@ TEST(ParticleRender, BrightestWhereTheNormalFacesTheLight) {
       darkest = std::min(darkest, v);
     }
   // Where n = l: the projection of R · l.
-  const render::Camera::Projection pr = render::Camera(cam).project(R * normalize(sh.light_direction));
+  const view::Camera::Projection pr = view::Camera(cam).project(R * normalize(sh.light_direction));
   const double px = pr.s * cam.width - 0.5, py = cam.height - 0.5 - pr.t * cam.height;
   EXPECT_LE(std::hypot(bx - px, by - py), 1.5);
   EXPECT_NEAR(best, colour[2], 1e-2 * colour[2]);     // ambient + (1 − ambient) n·l, n·l ≈ 1 there
@@ -86,7 +88,7 @@ TEST(ParticleRender, BrightestWhereTheNormalFacesTheLight) {
 }
 
 TEST(ParticleRender, NearerSphereWinsInEitherOrder) {
-  const render::CameraDesc cam = axis_camera();
+  const view::CameraDesc cam = axis_camera();
   const SplatSphere near{{0.05, 0.0, 1.0}, 0.2, {1.0, 0.0, 0.0}};
   const SplatSphere far{{-0.05, 0.0, -1.0}, 0.4, {0.0, 0.0, 1.0}};
   const std::size_t centre = static_cast<std::size_t>(50 * cam.width + 50);
@@ -106,14 +108,14 @@ TEST(ParticleRender, NearerSphereWinsInEitherOrder) {
 }
 
 TEST(ParticleRender, SpheresBehindTheCameraAreSkipped) {
-  const render::CameraDesc cam = axis_camera(31);
+  const view::CameraDesc cam = axis_camera(31);
   const SplatImage im = splat_spheres({{{0.0, 0.0, 6.0}, 0.3, {1.0, 0.0, 0.0}}, {{0.0, 0.0, 5.1}, 0.3, {1.0, 0.0, 0.0}}},
                                       cam, no_container());
   for (int id : im.particle) EXPECT_EQ(id, -1);
 }
 
 TEST(ParticleRender, ContainerFloorSeenFromAbove) {
-  render::CameraDesc cam = axis_camera(21);
+  view::CameraDesc cam = axis_camera(21);
   cam.position = {0.55, 0.55, 3.0};
   cam.look_at = {0.55, 0.55, 0.0};
   SplatShading sh;
@@ -137,7 +139,7 @@ TEST(ParticleRender, SameBitsForOneAndTwoThreads) {
   SplatShading sh;
   sh.box_lo = Vec3(-0.05);
   sh.box_hi = Vec3(1.05);
-  const render::CameraDesc cam = default_particle_camera(sh.box_lo, sh.box_hi, 2, 96);
+  const view::CameraDesc cam = default_particle_camera(sh.box_lo, sh.box_hi, 2, 96);
   SplatImage one, two;
   {
     ThreadScope t(1);

@@ -12,12 +12,14 @@
 #include "core/blowup.h"
 #include "core/param_reader.h"
 #include "harness/solver.h"
-#include "sph/experiments/particle_render.h"
-#include "sph/experiments/scene_params.h"
-#include "sph/experiments/sph_solvers.h"
+#include "view/particle_render.h"
+#include "sph/drivers/scene_params.h"
+#include "sph/drivers/sph_solvers.h"
 #include "sph/wcsph/wcsph.h"
 
 namespace lumiflow::sph {
+
+using namespace lumiflow::view;  // the renders of solvers/view
 namespace {
 
 const std::filesystem::path kScenes = std::filesystem::path(LUMIFLOW_SOURCE_DIR) / "experiments/scenes/sph";
@@ -210,7 +212,7 @@ TEST(SphRobustness, DegenerateScenesAreParamErrors) {
 // any int: its pixel rectangle is clamped before the conversion (undefined behaviour before,
 // which UBSan reports), and the render goes on.
 TEST(SphRobustness, SphereAtTheCameraPlaneIsClipped) {
-  render::CameraDesc cam;
+  view::CameraDesc cam;
   cam.position = Vec3{0.0, 0.0, 0.0};
   cam.look_at = Vec3{0.0, 0.0, 1.0};
   cam.up = Vec3{0.0, 1.0, 0.0};

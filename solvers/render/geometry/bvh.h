@@ -13,7 +13,7 @@
 #include <limits>
 #include <vector>
 
-#include "render/geometry/ray.h"
+#include "render/view_types.h"
 
 namespace lumiflow::render {
 

@@ -11,7 +11,7 @@
 #pragma once
 #include <cmath>
 
-#include "render/geometry/ray.h"
+#include "render/view_types.h"
 
 namespace lumiflow::render {
 

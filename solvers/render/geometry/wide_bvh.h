@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "render/geometry/bvh.h"
-#include "render/geometry/ray.h"
+#include "render/view_types.h"
 
 #if defined(__SSE__)
 #include <xmmintrin.h>

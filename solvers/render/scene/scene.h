@@ -17,7 +17,7 @@
 #include "render/geometry/triangle_lanes.h"
 #include "render/geometry/wide_bvh.h"
 #include "render/geometry/shapes.h"
-#include "render/scene/camera.h"
+#include "render/view_types.h"
 #include "render/scene/light.h"
 #include "render/scene/material.h"
 

@@ -68,9 +68,6 @@ struct SceneLoadOptions {
   const ParamReader* records = nullptr;
 };
 
-// The JSON camera object {position, look_at, up, fov_deg, width, height} (also used by the
-// euler and sph drivers for their renders); absent keys keep the values `c` holds.
-void read_camera(ParamReader r, CameraDesc& c);
 
 // Dispatches on the extension (.json or .scn).
 Scene load_scene(const std::filesystem::path& file, const SceneLoadOptions& options = {});

@@ -3,9 +3,10 @@
 #include <fstream>
 #include <string_view>
 
-#include "core/atomic_file.h"
+#include "core/read_file.h"
 #include "core/json_file.h"
 #include "render/limits.h"
+#include "view/camera_json.h"
 #include "render/scene/number_text.h"
 #include "render/scene/scene_io.h"
 
@@ -39,17 +40,6 @@ void check_point(const ParamReader& r, const std::string& key, const Vec3& p, co
 }
 
 }  // namespace
-
-void read_camera(ParamReader r, CameraDesc& c) {
-  r.get("position", c.position).get("look_at", c.look_at).get("up", c.up).get("fov_deg", c.fov_deg);
-  r.get_in("width", c.width, 1, kMaxImageSide).get_in("height", c.height, 1, kMaxImageSide);
-  r.check("fov_deg", c.fov_deg > 0 && c.fov_deg < 180, "a vertical field of view in (0, 180) degrees");
-  check_point(r, "position", c.position, "a position");  // also bounds the camera rays' origins
-  check_point(r, "look_at", c.look_at, "a point");
-  r.check("look_at", length_squared(c.look_at - c.position) > 0, "a point other than the camera position");
-  r.check("up", length_squared(cross(c.up, c.position - c.look_at)) > 0, "an up vector not parallel to the view direction");
-  r.finish();
-}
 
 namespace {
 
@@ -234,7 +224,7 @@ Scene parse_scene_json(const Json& json, const std::filesystem::path& base_dir, 
     Scene s;
     std::string schema, description;
     r.get("$schema", schema).get("description", description);
-    if (r.has("camera")) read_camera(r.child("camera"), s.camera);
+    if (r.has("camera")) view::read_camera(r.child("camera"), s.camera);
     for (ParamReader& m : r.children("materials")) {
       Material mat = read_material_fields(m);
       if (s.find_material(mat.name) >= 0)

@@ -1,0 +1,99 @@
+// Solver "dielectric_compare": the same scene through Whitted with exact Fresnel weighting
+// and total internal reflection, and through the seed's unweighted dielectric (local +
+// reflected + refracted, IOR fixed at 1.5, decay only as a cut-off).
+//
+// Parameters (defaults): scene (required), width/height 0 (the scene's; at most 65,536),
+// max_depth 50 (at most 10,000), min_weight 1e-4 (exact variant; the ray-tree bound of
+// check_whitted_tree, render.h).
+// Outputs: images exact, seed, difference (|seed − exact| per channel); metrics
+// mean_exact, mean_seed, mean_abs_difference, max_abs_difference, changed_fraction
+// (pixels differing by more than 1e-3 in a channel), rays_* of each variant (prefixes
+// exact_, seed_); timings exact_s, seed_s.
+#include <algorithm>
+
+#include "render/drivers/common.h"
+#include "render/drivers/render_solvers.h"
+#include "render/limits.h"
+
+namespace lumiflow::render {
+namespace {
+
+struct DielectricParams {
+  std::filesystem::path scene;
+  int width = 0, height = 0, max_depth = 50;
+  double min_weight = 1e-4;
+  std::shared_ptr<Scene> loaded;  // the scene as read() found it
+
+  void read(ParamReader& r) {
+    r.require_path("scene", scene);
+    r.get_in("width", width, 0, kMaxImageSide).get_in("height", height, 0, kMaxImageSide);  // 0: the scene's
+    r.get_in("max_depth", max_depth, 0, kMaxDepth);
+    r.get("min_weight", min_weight);
+    r.check("min_weight", min_weight >= 0, "a weight >= 0");
+    r.finish();
+    loaded = read_scene(r, "scene", scene);
+    const RenderSettings s = settings();
+    check_whitted_tree(r, s.whitted, *loaded);
+    estimate_images(r, s, *loaded, 5.0);  // both renders' mean and variance, the difference
+    estimate_whitted_stack(r, s);
+  }
+  // The exact variant's settings (run() then switches to the seed's).
+  RenderSettings settings() const {
+    RenderSettings s;
+    s.width = width;
+    s.height = height;
+    s.whitted.max_depth = max_depth;
+    s.whitted.min_weight = min_weight;
+    return s;
+  }
+};
+
+void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
+  RenderSettings s = p.settings();
+  const Scene scene = take_prepared(p.loaded, s, ctx.out);
+  const Stopwatch te;
+  RenderOutput exact = render(scene, s, ctx.seed);
+  ctx.out.timing("exact_s", te.seconds());
+  ctx.progress.steps(1, 2);
+  s.whitted.variant = WhittedVariant::Seed;
+  const Stopwatch ts;
+  RenderOutput seed = render(scene, s, ctx.seed);
+  ctx.out.timing("seed_s", ts.seconds());
+  ctx.progress.steps(2, 2);
+
+  Image diff(exact.mean.width(), exact.mean.height(), 3);
+  double sum = 0, worst = 0;
+  std::size_t changed = 0;
+  for (int y = 0; y < diff.height(); ++y)
+    for (int x = 0; x < diff.width(); ++x) {
+      bool ch = false;
+      for (int c = 0; c < 3; ++c) {
+        const double d = std::abs(double(seed.mean.at(x, y, c)) - double(exact.mean.at(x, y, c)));
+        diff.at(x, y, c) = static_cast<float>(d);
+        sum += d;
+        worst = std::max(worst, d);
+        ch |= d > 1e-3;
+      }
+      changed += ch;
+    }
+  ctx.out.metric("mean_exact", image_mean(exact.mean));
+  ctx.out.metric("mean_seed", image_mean(seed.mean));
+  ctx.out.metric("mean_abs_difference", sum / static_cast<double>(diff.size()));
+  ctx.out.metric("max_abs_difference", worst);
+  ctx.out.metric("changed_fraction", static_cast<double>(changed) / (double(diff.width()) * diff.height()));
+  ray_metrics(ctx.out, exact.rays, "exact_");
+  ray_metrics(ctx.out, seed.rays, "seed_");
+  ctx.out.image("exact", std::move(exact.mean), harness::Display::Sqrt);
+  ctx.out.image("seed", std::move(seed.mean), harness::Display::Sqrt);
+  ctx.out.image("difference", std::move(diff), harness::Display::Sqrt);
+}
+
+}  // namespace
+
+harness::SolverInfo dielectric_compare_solver() {
+  return harness::make_solver<DielectricParams>(
+      "dielectric_compare", "render", 4, "Whitted dielectric: exact Fresnel + TIR against the seed's unweighted sum",
+      run_dielectric);
+}
+
+}  // namespace lumiflow::render

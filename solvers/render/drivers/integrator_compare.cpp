@@ -1,0 +1,114 @@
+// Solver "integrator_compare": ray cast, Whitted and the two path tracers on NRenderer's
+// scenes, with the error of each against its own converged reference.
+//
+// Parameters (defaults):
+//   method       "path_default" — ray_cast | whitted (on point_scene) | path_seed |
+//                path_default (on path_scene)
+//   point_scene  required: the point-light scene (ray_cast_cornel)
+//   path_scene   required: the area-light scene (path_tracing_cornel)
+//   width, height 0 (the scenes'), spp 1, max_depth 4 (path; Whitted uses 50), ref_spp 256
+//   (limits: limits.h; both scenes are read and checked at validate time)
+// The path tracers share one reference (default path tracer, ref_spp, box filter,
+// independent streams) and both use the box filter, so that they converge to the same
+// image; ray cast and Whitted are deterministic (their error is 0 by construction — the
+// figure shows their time).
+// Outputs: image "image" with its variance (0 for deterministic methods); metrics rmse, rmse_debiased, rays_*; timings render_s, reference_s.
+#include <cmath>
+
+#include "render/drivers/common.h"
+#include "render/drivers/render_solvers.h"
+#include "render/limits.h"
+
+namespace lumiflow::render {
+namespace {
+
+enum class Method { RayCast, Whitted, PathSeed, PathDefault };
+
+struct CompareParams {
+  Method method = Method::PathDefault;
+  std::filesystem::path point_scene, path_scene;
+  int width = 0, height = 0, spp = 1, max_depth = 4, ref_spp = 256;
+
+  std::shared_ptr<Scene> point_loaded, path_loaded;  // the scenes as read() found them
+
+  bool path() const { return method == Method::PathSeed || method == Method::PathDefault; }
+
+  void read(ParamReader& r) {
+    r.get_enum("method", method, {{"ray_cast", Method::RayCast}, {"whitted", Method::Whitted},
+                                  {"path_seed", Method::PathSeed}, {"path_default", Method::PathDefault}});
+    r.require_path("point_scene", point_scene).require_path("path_scene", path_scene);
+    r.get_in("width", width, 0, kMaxImageSide).get_in("height", height, 0, kMaxImageSide);  // 0: the scene's
+    r.get_in("spp", spp, 1, kMaxSamplesPerPixel).get_in("max_depth", max_depth, 0, kMaxDepth);
+    r.get_in("ref_spp", ref_spp, 2, kMaxSamplesPerPixel);
+    r.finish();
+    point_loaded = read_scene(r, "point_scene", point_scene);
+    path_loaded = read_scene(r, "path_scene", path_scene);
+    RenderSettings s;
+    s.width = width;
+    s.height = height;
+    // Path: the reference's and the image's mean and variance; else one render, written.
+    estimate_images(r, s, path() ? *path_loaded : *point_loaded, path() ? 4.0 : 2.0 + kImagesWrittenAtOnce);
+    if (method == Method::Whitted) {
+      s.integrator = IntegratorKind::Whitted;
+      check_whitted_tree(r, s.whitted, *point_loaded);
+      estimate_whitted_stack(r, s);
+    }
+  }
+};
+
+void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
+  RenderSettings s;
+  s.width = p.width;
+  s.height = p.height;
+  const bool path = p.path();
+  const Scene scene = take_prepared(path ? p.path_loaded : p.point_loaded, s, ctx.out);
+  if (!path) {
+    s.integrator = p.method == Method::RayCast ? IntegratorKind::RayCast : IntegratorKind::Whitted;
+    const Stopwatch t;
+    RenderOutput r = render(scene, s, ctx.seed);
+    ctx.out.timing("render_s", t.seconds());
+    ctx.out.timing("reference_s", 0.0);
+    ctx.out.metric("rmse", 0.0);
+    ctx.out.metric("rmse_debiased", 0.0);
+    ray_metrics(ctx.out, r.rays);
+    ctx.out.image_with_variance("image", std::move(r.mean), std::move(r.variance_of_mean), harness::Display::Sqrt);
+    return;
+  }
+  s.integrator = IntegratorKind::Path;
+  s.path.max_depth = p.max_depth;
+  s.filter = PixelFilter::Box;
+  RenderSettings ref_s = s;
+  ref_s.spp = p.ref_spp;
+  const Stopwatch tr;
+  const RenderOutput ref = render(scene, ref_s, ctx.seed + 0x9e3779b9ULL);
+  ctx.out.timing("reference_s", tr.seconds());
+  if (p.method == Method::PathSeed) {
+    s.path.variant = PathVariant::Seed;
+    s.path.sampler = HemisphereSampler::Uniform;
+    s.path.nee = false;
+    s.path.t_min = 1e-6;
+  }
+  s.spp = p.spp;
+  const Stopwatch t;
+  RenderOutput r = render(scene, s, ctx.seed);
+  ctx.out.timing("render_s", t.seconds());
+  double var_ref = 0;
+  for (float v : ref.variance_of_mean.values()) var_ref += v;
+  const double e = rmse(r.mean, ref.mean);
+  ctx.out.metric("rmse", e);
+  ctx.out.metric("rmse_debiased", std::sqrt(std::max(0.0, e * e - var_ref / double(ref.mean.size()))));
+  ray_metrics(ctx.out, r.rays);
+  // With one sample the variance is unknown (written as 0): the statistical golden then
+  // asks for agreement to 1e-6, which the deterministic streams give.
+  ctx.out.image_with_variance("image", std::move(r.mean), std::move(r.variance_of_mean), harness::Display::Sqrt);
+}
+
+}  // namespace
+
+harness::SolverInfo integrator_compare_solver() {
+  return harness::make_solver<CompareParams>("integrator_compare", "render", 5,
+                                             "ray cast, Whitted and path tracing: error against a converged reference vs time",
+                                             run_compare);
+}
+
+}  // namespace lumiflow::render

@@ -1,0 +1,66 @@
+// Solver "render_image": one image of a scene with one integrator (ray cast, Whitted or
+// path tracing).
+//
+// Parameters (defaults): scene (required: .json or NRenderer .scn, relative to the spec),
+// comma_quirk true (.scn only), and every key of RenderSettings (integrators/render.h):
+// integrator "whitted", width/height 0 (the scene's), spp 1, filter, whitted_variant
+// "exact", path_variant "default", max_depth (50 Whitted / 4 path), min_weight 1e-4,
+// sampler, nee, t_min, roulette "none" (+ roulette_stop_p 1e-4, roulette_q 0.25,
+// roulette_min_depth 3), accel "auto", bvh_min_primitives 16.
+//
+// Limits: RenderSettings' (render.h, limits.h); the scene is read and checked at validate
+// time (common.h: read_scene), its OBJ files are inputs of the case.
+//
+// Outputs: image "image" (linear radiance; PNG with NRenderer's clamp + sqrt gamma; with
+// its variance when spp > 1); metrics rays_* (deterministic counts), mean_radiance,
+// black_fraction; timings render_s, scene_s (reading it in read() is not counted); the scene
+// readers' warnings.
+#include "render/drivers/common.h"
+#include "render/drivers/render_solvers.h"
+
+namespace lumiflow::render {
+namespace {
+
+struct RenderImageParams {
+  std::filesystem::path scene;
+  bool comma_quirk = true;
+  RenderSettings settings;
+  std::shared_ptr<Scene> loaded;  // the scene as read() found it
+
+  void read(ParamReader& r) {
+    r.require_path("scene", scene).get("comma_quirk", comma_quirk);
+    settings.read(r);
+    r.finish();
+    loaded = read_scene(r, "scene", scene, comma_quirk);
+    if (settings.integrator == IntegratorKind::Whitted) check_whitted_tree(r, settings.whitted, *loaded);
+    // The render's mean and variance; then the mean (and the variance) written.
+    estimate_images(r, settings, *loaded, settings.spp > 1 ? 2.0 + kImagesWrittenAtOnce : 1.0 + kImagesWrittenAtOnce);
+    estimate_whitted_stack(r, settings);
+  }
+};
+
+void run_render_image(const RenderImageParams& p, harness::CaseContext& ctx) {
+  const Stopwatch load;
+  const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
+  ctx.out.timing("scene_s", load.seconds());
+  const Stopwatch t;
+  RenderOutput r = render(scene, p.settings, ctx.seed);
+  ctx.out.timing("render_s", t.seconds());
+  ray_metrics(ctx.out, r.rays);
+  ctx.out.metric("mean_radiance", image_mean(r.mean));
+  ctx.out.metric("black_fraction", new_black_fraction(r.mean, Image(r.mean.width(), r.mean.height(), 3, 1.0f)));
+  if (p.settings.spp > 1)
+    ctx.out.image_with_variance("image", std::move(r.mean), std::move(r.variance_of_mean), harness::Display::Sqrt);
+  else
+    ctx.out.image("image", std::move(r.mean), harness::Display::Sqrt);
+}
+
+}  // namespace
+
+harness::SolverInfo render_image_solver() {
+  return harness::make_solver<RenderImageParams>("render_image", "render", 4,
+                                                 "one image of a scene by ray cast, Whitted or path tracing",
+                                                 run_render_image);
+}
+
+}  // namespace lumiflow::render

@@ -1,0 +1,252 @@
+// Solver "wcsph_run": runs one WCSPH scene (2D or 3D) for a simulated time and records its
+// evolution. Used by the block2d, kernels, restitution, dambreak2d and twoblocks3d experiments.
+//
+// Parameters (defaults):
+//   scene          —        scene file (experiments/scenes/sph/*.json, keys of WcsphParams)
+//   any WcsphParams key     overrides the scene (see sph/wcsph/wcsph_params.h)
+//   t_end          2.0      simulated time, s
+//   sample_every   0.01     series sampling interval, s
+//   frames         []       times (s, ascending) of the frames written as images frame0, frame1, ...
+//   image_size     200      pixels of the longest side of a frame
+//   render         true     3D: also write render0, render1, ... at the frame times, the
+//                           particles as Lambert-shaded spheres through a pinhole camera
+//                           (experiments/particle_render.h)
+//   camera                  3D: that camera, {position, look_at, up, fov_deg, width, height} as
+//                           in the render scenes (view::read_camera, NRenderer semantics);
+//                           absent keys keep the default: the container seen from azimuth 45°
+//                           (from +x, −y for z up) and 30° above, fov 40°, image_size²
+//   sphere_radius  0.5      3D: sphere radius in particle spacings
+//   rest_speed     0.02     time_to_rest: first time after the kinetic-energy peak at which
+//                           the rms speed stays below this (m/s) until the end
+//   report_times   []       times (s, ascending) of the metrics ke_t<k>, density_error_t<k> (k = index)
+//   front_T        [1,2,3]  dam break only: dimensionless times (ascending) of the metrics front_Z_T<k>
+// Limits: at most kMaxTimes entries per list, at most kMaxSteps time steps (t_end / dt, or
+// t_end / (cfl h / c0) with the CFL rule) and samples (t_end / sample_every).
+//
+// Outputs: images frame<k> (the side view of frames.h) and, in 3D, render<k> (the shaded
+// render); series `energy` (t, kinetic, density_error, density_max, min_pair, max_height);
+// metrics particles, ke_max, energy_gain (ke_max ÷ (initial kinetic + potential energy above
+// the floor); > 1: the scheme created energy), ke_final, time_to_rest, density_error_final, density_max,
+// min_pair_distance (÷ spacing), wall_clamps (particle-steps clamped at a wall), splash_height (highest particle after the first impact,
+// above the floor, m); dam break (dam_a > 0): series `front` (T, Z) with Z = x_front/a,
+// T = t √(2g/a), and `column` (T, H) with H = column height at the left wall / (2a),
+// metrics front_Z_T<k>, residual_height. Timings: seconds per phase and per step.
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+#include "view/camera_json.h"
+#include "sph/drivers/frames.h"
+#include "view/particle_render.h"
+#include "sph/drivers/scene_params.h"
+#include "sph/drivers/sph_solvers.h"
+#include "sph/wcsph/wcsph.h"
+
+namespace lumiflow::sph {
+
+using namespace lumiflow::view;  // the renders of solvers/view
+namespace {
+
+struct WcsphRunParams {
+  WcsphParams sim;
+  double t_end = 2.0;
+  double sample_every = 0.01;
+  std::vector<double> frames;
+  int image_size = 200;
+  double rest_speed = 0.02;
+  std::vector<double> report_times;
+  std::vector<double> front_T{1.0, 2.0, 3.0};
+  bool shaded_render = true;  // key "render"
+  ParticleRenderParams particles;  // 3D only
+
+  void read(ParamReader& r) {
+    const SceneAndOverrides in(r);
+    sim = in.params();
+    r.get("t_end", t_end).get("sample_every", sample_every).get("frames", frames).get("image_size", image_size);
+    r.get("rest_speed", rest_speed).get("report_times", report_times).get("front_T", front_T);
+    r.check("t_end", t_end > 0, "a positive simulated time in seconds");
+    r.check("sample_every", sample_every > 0, "a positive sampling interval in seconds");
+    r.check("image_size", image_size >= 16 && image_size <= 2048, "a frame size of 16 to 2048 pixels");
+    r.get("render", shaded_render).get("sphere_radius", particles.sphere_radius);
+    r.check("sphere_radius", particles.sphere_radius > 0, "a positive radius in particle spacings");
+    if (sim.dim == 3) {
+      // The box and the up axis as the solver will see them (resolve_geometry, and the axis of
+      // the largest |gravity| component by Wcsph::init's rule).
+      const WcsphParams q = resolve_geometry(sim);
+      int up = 2;
+      for (int a = 0; a < 3; ++a)
+        if (std::abs(q.gravity[static_cast<std::size_t>(a)]) > std::abs(q.gravity[static_cast<std::size_t>(up)])) up = a;
+      particles.camera = default_particle_camera(Vec3{q.box_lo[0], q.box_lo[1], q.box_lo[2]},
+                                                 Vec3{q.box_hi[0], q.box_hi[1], q.box_hi[2]}, up, image_size);
+    }
+    if (r.has("camera")) view::read_camera(r.child("camera"), particles.camera);
+    r.check("rest_speed", rest_speed > 0, "a positive speed");
+    // Times in ascending order: each is taken when the run first reaches it.
+    check_times(r, "frames", frames, 0.0, t_end, "frame times within [0, t_end]");
+    check_times(r, "report_times", report_times, 0.0, t_end, "report times within [0, t_end]");
+    check_times(r, "front_T", front_T, 0.0, 1e300, "non-negative dimensionless times");
+    check_step_count(in.keys(), sim, sim.dt, "dt", t_end);
+    r.check("sample_every", t_end / sample_every <= kMaxSteps,
+            "a sampling interval of at least t_end / " + short_number(kMaxSteps) + " = " +
+                short_number(t_end / kMaxSteps) + " s");
+    estimate_memory(in, r);
+    r.finish();
+  }
+
+  static void check_times(const ParamReader& r, const std::string& key, const std::vector<double>& times, double lo,
+                          double hi, const std::string& expected) {
+    r.check(key, times.size() <= kMaxTimes, "at most " + std::to_string(kMaxTimes) + " times");
+    r.check(key, std::is_sorted(times.begin(), times.end()), "times in ascending order");
+    for (double t : times) r.check(key, t >= lo && t <= hi, expected);
+  }
+
+  // The solver, and what the case keeps until it ends: the frames (and renders) as float
+  // RGB images, the series rows (a std::vector of doubles each).
+  void estimate_memory(const SceneAndOverrides& in, const ParamReader& r) const {
+    estimate_solver_memory(in);
+    const double frame_bytes = 3.0 * 4.0 * image_size * image_size;
+    const double render_bytes = sim.dim == 3 && shaded_render
+                                    ? (3.0 * 4.0 + 8.0 + 4.0) * particles.camera.width * particles.camera.height
+                                    : 0.0;
+    r.estimate_memory("frames", static_cast<double>(frames.size()) * (frame_bytes + render_bytes),
+                      "for " + std::to_string(frames.size()) + " frames of " + std::to_string(image_size) + " pixels");
+    const double samples = std::floor(t_end / sample_every) + 2;
+    const double row = 40.0;  // the vector's own 24 bytes and the allocator's 16
+    const double per_sample = row + 6 * 8.0 + (sim.dam_a > 0 ? 2 * (row + 2 * 8.0) : 0.0);
+    r.estimate_memory("sample_every", samples * per_sample,
+                      "for the series (" + short_number(samples) + " samples)");
+  }
+};
+
+// Dam-break front: the largest x of the fluid, and the column height at the left wall
+// (highest particle within one spacing of it).
+template <int Dim>
+std::pair<double, double> front_and_column(const Wcsph<Dim>& s) {
+  const auto& f = s.fluid();
+  const double sp = s.params().spacing, x0 = s.params().box_lo[0];
+  const int up = s.up_axis();
+  double front = -1e300, col = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    front = std::max(front, f.x[i][0]);
+    if (f.x[i][0] < x0 + sp) col = std::max(col, f.x[i][up] - s.params().box_lo[static_cast<std::size_t>(up)]);
+  }
+  return {front - x0, col};
+}
+
+template <int Dim>
+void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
+  Wcsph<Dim> s(p.sim, ctx.seed);
+  const WcsphParams& q = s.params();
+  const double floor_h = q.box_lo[static_cast<std::size_t>(s.up_axis())];
+  const bool dam = q.dam_a > 0;
+  const double a = q.dam_a;
+  double gnorm = 0;
+  for (double c : q.gravity) gnorm += c * c;
+  gnorm = std::sqrt(gnorm);
+  const double tscale = dam ? std::sqrt(2.0 * gnorm / a) : 1.0;
+
+  Series energy({"t", "kinetic", "density_error", "density_max", "min_pair", "max_height"});
+  Series front({"T", "Z"}), column({"T", "H"});
+  s.update_density();
+  // The energy the flow can draw on: initial kinetic plus potential energy above the floor.
+  // A peak kinetic energy above it means the scheme created energy (an instability).
+  double available = s.kinetic_energy();
+  for (const auto& x : s.fluid().x) available += s.fluid().mass * gnorm * std::abs(x[s.up_axis()] - floor_h);
+  double ke_max = 0, t_peak = 0, density_max = 0, min_pair = 1e300, splash = -1e300;
+  double last_slow_start = -1;  // start of the current run of samples below rest_speed
+  std::size_t next_frame = 0, next_report = 0, next_front = 0;
+  double next_sample = 0.0;
+  const double n = static_cast<double>(s.fluid().size());
+  double prevT = 0, prevZ = 0;
+  auto sample = [&](double t) {
+    const double ke = s.kinetic_energy();
+    const double derr = s.mean_density_error(), dmax = s.max_density_ratio(), mp = s.min_pair_distance();
+    const double top = s.max_height() - floor_h;
+    energy.add_row({t, ke, derr, dmax, mp / q.spacing, top});
+    if (ke > ke_max) { ke_max = ke; t_peak = t; splash = -1e300; }
+    if (t > t_peak) splash = std::max(splash, top);
+    density_max = std::max(density_max, dmax);
+    min_pair = std::min(min_pair, mp);
+    const double vrms = std::sqrt(2.0 * ke / (s.fluid().mass * n));
+    if (vrms < p.rest_speed) { if (last_slow_start < 0) last_slow_start = t; }
+    else last_slow_start = -1;
+    while (next_report < p.report_times.size() && t + 1e-12 >= p.report_times[next_report]) {
+      ctx.out.metric("ke_t" + std::to_string(next_report), ke);
+      ctx.out.metric("density_error_t" + std::to_string(next_report), derr);
+      ++next_report;
+    }
+    if (dam) {
+      const auto [xf, hc] = front_and_column(s);
+      const double T = t * tscale, Z = xf / a;
+      front.add_row({T, Z});
+      column.add_row({T, hc / (2.0 * a)});
+      while (next_front < p.front_T.size() && T >= p.front_T[next_front]) {
+        const double f = p.front_T[next_front];
+        const double z = T > prevT ? prevZ + (Z - prevZ) * (f - prevT) / (T - prevT) : Z;
+        ctx.out.metric("front_Z_T" + std::to_string(next_front), z);
+        ++next_front;
+      }
+      prevT = T;
+      prevZ = Z;
+    }
+  };
+  std::int64_t steps_total = 0;
+  while (true) {
+    const double t = s.time();
+    if (t + 1e-12 >= next_sample) {
+      sample(t);
+      next_sample += p.sample_every;
+    }
+    while (next_frame < p.frames.size() && t + 1e-12 >= p.frames[next_frame]) {
+      ctx.out.image("frame" + std::to_string(next_frame), render_frame(s, p.image_size));
+      if constexpr (Dim == 3)
+        if (p.shaded_render) ctx.out.image("render" + std::to_string(next_frame), render_particles(s, p.particles));
+      ++next_frame;
+    }
+    if (t >= p.t_end - 1e-12) break;
+    s.step();
+    ++steps_total;
+    ctx.progress.steps(static_cast<std::int64_t>(s.time() / p.t_end * 1000), 1000);
+  }
+  ctx.out.series("energy", std::move(energy));
+  if (dam) {
+    // Front metrics never reached (a short run) are recorded as −1.
+    for (; next_front < p.front_T.size(); ++next_front) ctx.out.metric("front_Z_T" + std::to_string(next_front), -1.0);
+    ctx.out.metric("residual_height", column.rows.empty() ? 0.0 : column.rows.back()[1]);
+    ctx.out.series("front", std::move(front));
+    ctx.out.series("column", std::move(column));
+  }
+  ctx.out.metric("particles", n);
+  ctx.out.metric("steps", static_cast<double>(steps_total));
+  ctx.out.metric("ke_max", ke_max);
+  ctx.out.metric("energy_gain", available > 0 ? ke_max / available : 0.0);
+  ctx.out.metric("ke_final", s.kinetic_energy());
+  ctx.out.metric("time_to_rest", last_slow_start >= 0 ? last_slow_start : -1.0);
+  ctx.out.metric("density_error_final", s.mean_density_error());
+  ctx.out.metric("density_max", density_max);
+  ctx.out.metric("min_pair_distance", min_pair / q.spacing);
+  ctx.out.metric("wall_clamps", static_cast<double>(s.wall_clamps()));
+  ctx.out.metric("splash_height", splash > -1e299 ? splash : 0.0);
+  double total = 0;
+  for (int ph = 0; ph < kPhaseCount; ++ph) {
+    ctx.out.timing(std::string("phase_") + kPhaseNames[static_cast<std::size_t>(ph)], s.phase_seconds()[static_cast<std::size_t>(ph)]);
+    total += s.phase_seconds()[static_cast<std::size_t>(ph)];
+  }
+  ctx.out.timing("step_mean", steps_total > 0 ? total / static_cast<double>(steps_total) : 0.0);
+  ctx.out.timing("us_per_particle_step", steps_total > 0 ? 1e6 * total / (static_cast<double>(steps_total) * n) : 0.0);
+}
+
+void run_wcsph(const WcsphRunParams& p, harness::CaseContext& ctx) {
+  if (p.sim.dim == 2) run_dim<2>(p, ctx);
+  else run_dim<3>(p, ctx);
+}
+
+}  // namespace
+
+harness::SolverInfo wcsph_run_solver() {
+  return harness::make_solver<WcsphRunParams>("wcsph_run", "sph", 3,
+                                              "Weakly compressible SPH (2D/3D) of a scene: energy, density, frames",
+                                              run_wcsph);
+}
+
+}  // namespace lumiflow::sph

@@ -1,0 +1,95 @@
+// Solver "wcsph_stability": the largest stable time step of a WCSPH scene. Runs the scene
+// for t_end at each dt of a list and records whether it blows up (BlowUpError: NaN,
+// particles leaving the domain, runaway kinetic energy), at which step and in which phase.
+//
+// Parameters (defaults):
+//   scene, any WcsphParams key   as for wcsph_run
+//   dts        [0.0005, 0.001, 0.002, 0.004, 0.008]   time steps to try, s (ascending; at most
+//                       kMaxTimes of them, each ≤ 1e3 s and giving at most kMaxSteps steps)
+//   t_end      0.5      simulated time per try, s
+//
+// Outputs: series `stability` (dt, stable, blowup_step, ke_final, cfl = dt c0 / h);
+// metrics largest_stable_dt (0 if none), largest_stable_cfl, smallest_unstable_dt (−1 if
+// none), blowup_step (at the smallest unstable dt, −1 if none), sound_speed.
+#include <algorithm>
+#include <cmath>
+
+#include "core/blowup.h"
+#include "sph/drivers/scene_params.h"
+#include "sph/drivers/sph_solvers.h"
+#include "sph/wcsph/wcsph.h"
+
+namespace lumiflow::sph {
+namespace {
+
+struct WcsphStabilityParams {
+  WcsphParams sim;
+  std::vector<double> dts{0.0005, 0.001, 0.002, 0.004, 0.008};
+  double t_end = 0.5;
+
+  void read(ParamReader& r) {
+    const SceneAndOverrides in(r);
+    sim = in.params();
+    r.get("dts", dts).get("t_end", t_end);
+    r.check("dts", !dts.empty() && std::is_sorted(dts.begin(), dts.end()), "an ascending list of time steps");
+    r.check("dts", dts.size() <= kMaxTimes, "at most " + std::to_string(kMaxTimes) + " time steps");
+    for (double d : dts) r.check("dts", d > 0 && d <= 1e3, "positive time steps of at most 1e3 s");
+    r.check("t_end", t_end > 0, "a positive simulated time");
+    // Every try runs the fixed-step rule: at most kMaxSteps steps each (the count is formed
+    // only after this check, so it cannot overflow).
+    WcsphParams fixed = sim;
+    fixed.time_step = TimeStepRule::Fixed;
+    for (double d : dts) check_step_count(KeySources(r), fixed, d, "dts", t_end);
+    estimate_solver_memory(in);  // one try at a time
+    r.finish();
+  }
+};
+
+template <int Dim>
+void run_dim(const WcsphStabilityParams& p, harness::CaseContext& ctx) {
+  Series table({"dt", "stable", "blowup_step", "ke_final", "cfl"});
+  double largest = 0, smallest_unstable = -1, blow_step = -1, c0 = 0;
+  for (std::size_t k = 0; k < p.dts.size(); ++k) {
+    WcsphParams sim = p.sim;
+    sim.dt = p.dts[k];
+    sim.time_step = TimeStepRule::Fixed;
+    Wcsph<Dim> s(sim, ctx.seed);
+    c0 = s.eos().sound_speed();
+    const auto steps = static_cast<std::int64_t>(std::ceil(p.t_end / sim.dt - 1e-9));
+    double stable = 1, step_of = -1, ke = 0;
+    try {
+      for (std::int64_t i = 0; i < steps; ++i) s.step();
+      ke = s.kinetic_energy();
+    } catch (const BlowUpError& e) {
+      stable = 0;
+      step_of = static_cast<double>(e.step());
+    }
+    table.add_row({sim.dt, stable, step_of, ke, sim.dt * c0 / sim.h});
+    if (stable > 0 && smallest_unstable < 0) largest = sim.dt;
+    if (stable == 0 && smallest_unstable < 0) {
+      smallest_unstable = sim.dt;
+      blow_step = step_of;
+    }
+    ctx.progress.steps(static_cast<std::int64_t>(k + 1), static_cast<std::int64_t>(p.dts.size()));
+  }
+  ctx.out.series("stability", std::move(table));
+  ctx.out.metric("largest_stable_dt", largest);
+  ctx.out.metric("largest_stable_cfl", largest * c0 / p.sim.h);
+  ctx.out.metric("smallest_unstable_dt", smallest_unstable);
+  ctx.out.metric("blowup_step", blow_step);
+  ctx.out.metric("sound_speed", c0);
+}
+
+void run_stability(const WcsphStabilityParams& p, harness::CaseContext& ctx) {
+  if (p.sim.dim == 2) run_dim<2>(p, ctx);
+  else run_dim<3>(p, ctx);
+}
+
+}  // namespace
+
+harness::SolverInfo wcsph_stability_solver() {
+  return harness::make_solver<WcsphStabilityParams>(
+      "wcsph_stability", "sph", 1, "Largest stable WCSPH time step of a scene (blow-up detection)", run_stability);
+}
+
+}  // namespace lumiflow::sph
