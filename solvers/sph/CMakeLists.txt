@@ -3,7 +3,7 @@
 #   neighbors/  uniform-grid neighbour search (counting sort)
 #   kernels/    poly6, spiky, viscosity (Müller 2003), cubic spline, Wendland C2
 #   eos/        Tait equation of state
-#   boundary/   wall particles (Akinci 2012)
+#   boundary/   wall particles (Akinci 2012) and the wall models of the box (box_walls.h)
 #   scene/      fluid blocks to particles
 #   wcsph/      the weakly compressible SPH solver (Becker & Teschner 2007; seed §三(三)–(六))
 #   drivers/    lumiflow_sph_drivers: the solvers the harness runs, and their registration

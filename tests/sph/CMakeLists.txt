@@ -1,6 +1,6 @@
 # SPH suites: unit (neighbour search, kernels, EOS, parameters, the particle splatter, hostile
 # parameters and blow-up detection),
-# physics (solver oracles).
+# physics (solver oracles, and the fused end-of-step loop against its plain passes).
 lumiflow_add_test_suite(lumiflow_sph_unit_tests unit
   neighbors_test.cpp kernels_test.cpp eos_test.cpp
   LINKS lumiflow_sph)
@@ -9,5 +9,5 @@ lumiflow_add_test_suite(lumiflow_sph_driver_tests unit
   params_test.cpp particle_render_test.cpp robustness_test.cpp
   LINKS lumiflow_sph_drivers)
 lumiflow_add_test_suite(lumiflow_sph_physics_tests physics
-  wcsph_test.cpp hydrostatic_test.cpp
+  wcsph_test.cpp hydrostatic_test.cpp integrate_test.cpp
   LINKS lumiflow_sph)

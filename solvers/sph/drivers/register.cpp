@@ -4,8 +4,6 @@
 
 namespace lumiflow::sph {
 void register_solvers(harness::SolverRegistry& registry) {
-  registry.add(wcsph_run_solver());
-  registry.add(wcsph_stability_solver());
-  registry.add(wcsph_threads_solver());
+  for (const SphSolverEntry& entry : kSphSolvers) registry.add(entry.make());
 }
 }  // namespace lumiflow::sph

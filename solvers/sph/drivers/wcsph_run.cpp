@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/dispatch_dim.h"
 #include "core/parallel.h"
 #include "view/camera_json.h"
 #include "sph/drivers/frames.h"
@@ -237,8 +238,7 @@ void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
 }
 
 void run_wcsph(const WcsphRunParams& p, harness::CaseContext& ctx) {
-  if (p.sim.dim == 2) run_dim<2>(p, ctx);
-  else run_dim<3>(p, ctx);
+  dispatch_dim(p.sim.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 
 }  // namespace

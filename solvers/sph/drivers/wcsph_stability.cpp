@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "core/blowup.h"
+#include "core/dispatch_dim.h"
 #include "sph/drivers/scene_params.h"
 #include "sph/drivers/sph_solvers.h"
 #include "sph/wcsph/wcsph.h"
@@ -81,8 +82,7 @@ void run_dim(const WcsphStabilityParams& p, harness::CaseContext& ctx) {
 }
 
 void run_stability(const WcsphStabilityParams& p, harness::CaseContext& ctx) {
-  if (p.sim.dim == 2) run_dim<2>(p, ctx);
-  else run_dim<3>(p, ctx);
+  dispatch_dim(p.sim.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 
 }  // namespace

@@ -11,9 +11,9 @@
 // Outputs: metrics particles, pairs (neighbour pairs at the end), identical_bits (1 when the
 // positions and velocities of the two runs are equal bit for bit), kinetic_energy.
 // Timings: t1_<phase>, tN_<phase> (seconds per step), t1_step, tN_step, speedup.
-#include <chrono>
-
+#include "core/dispatch_dim.h"
 #include "core/parallel.h"
+#include "core/stopwatch.h"
 #include "sph/drivers/scene_params.h"
 #include "sph/drivers/sph_solvers.h"
 #include "sph/wcsph/wcsph.h"
@@ -51,13 +51,13 @@ void run_dim(const WcsphThreadsParams& p, harness::CaseContext& ctx) {
     Wcsph<Dim> s(p.sim, ctx.seed);
     for (int k = 0; k < p.warmup; ++k) s.step();
     const auto before = s.phase_seconds();
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     for (int k = 0; k < p.steps; ++k) {
       s.step();
       ctx.progress.steps(k + 1, p.steps);
     }
     Result r;
-    r.step = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / p.steps;
+    r.step = watch.seconds() / p.steps;
     for (int ph = 0; ph < kPhaseCount; ++ph)
       r.phase[static_cast<std::size_t>(ph)] = (s.phase_seconds()[static_cast<std::size_t>(ph)] - before[static_cast<std::size_t>(ph)]) / p.steps;
     r.x = s.fluid().x;
@@ -82,8 +82,7 @@ void run_dim(const WcsphThreadsParams& p, harness::CaseContext& ctx) {
 }
 
 void run_threads(const WcsphThreadsParams& p, harness::CaseContext& ctx) {
-  if (p.sim.dim == 2) run_dim<2>(p, ctx);
-  else run_dim<3>(p, ctx);
+  dispatch_dim(p.sim.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 
 }  // namespace

@@ -26,6 +26,8 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/vec.h"
 
@@ -34,14 +36,17 @@ namespace lumiflow::sph {
 enum class KernelKind { Poly6, Spiky, Viscosity, CubicSpline, WendlandC2 };
 enum class KernelConstants { Exact, Seed, Seed3D };
 
+// The choices of the kernel parameters (density_kernel, pressure_kernel, viscosity_kernel) and
+// of kernel_constants: the names read, listed in errors and printed, with their values.
+inline const std::vector<std::pair<std::string, KernelKind>> kKernelKinds = {
+    {"poly6", KernelKind::Poly6},         {"spiky", KernelKind::Spiky},          {"viscosity", KernelKind::Viscosity},
+    {"cubic", KernelKind::CubicSpline}, {"wendland", KernelKind::WendlandC2}};
+inline const std::vector<std::pair<std::string, KernelConstants>> kKernelConstantSets = {
+    {"exact", KernelConstants::Exact}, {"seed", KernelConstants::Seed}, {"seed3d", KernelConstants::Seed3D}};
+
 inline const char* kernel_name(KernelKind k) {
-  switch (k) {
-    case KernelKind::Poly6: return "poly6";
-    case KernelKind::Spiky: return "spiky";
-    case KernelKind::Viscosity: return "viscosity";
-    case KernelKind::CubicSpline: return "cubic";
-    case KernelKind::WendlandC2: return "wendland";
-  }
+  for (const auto& [name, kind] : kKernelKinds)
+    if (kind == k) return name.c_str();
   return "?";
 }
 

@@ -3,15 +3,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "core/blowup.h"
 #include "core/parallel.h"
+#include "core/stopwatch.h"
 #include "sph/particles/particle_loops.h"
 #include "sph/scene/fluid_blocks.h"
+#include "sph/wcsph/integrate_rules.h"
 
 namespace lumiflow::sph {
 namespace {
@@ -23,19 +24,6 @@ Vec<Dim> to_vec(const std::vector<double>& v) {
   for (int a = 0; a < Dim; ++a) out[a] = v[static_cast<std::size_t>(a)];
   return out;
 }
-
-// Accumulates the wall-clock time of a phase into its slot (timings are not results).
-class PhaseTimer {
- public:
-  explicit PhaseTimer(double& slot) : slot_(slot), t0_(std::chrono::steady_clock::now()) {}
-  ~PhaseTimer() { slot_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
-  PhaseTimer(const PhaseTimer&) = delete;
-  PhaseTimer& operator=(const PhaseTimer&) = delete;
-
- private:
-  double& slot_;
-  std::chrono::steady_clock::time_point t0_;
-};
 
 // The passes of a step run over the chunks of the neighbour rows (particle_chunk), owner first
 // (particle_loops.h): f(b, e) for each chunk [b, e) of the n particles.
@@ -156,15 +144,16 @@ void Wcsph<Dim>::init(std::vector<V> x, std::vector<V> v) {
   dt_ = p_.dt;
 }
 
+// One step, the phases in the order of the seed's algorithm (report §三(三) steps 2–7).
 template <int Dim>
 void Wcsph<Dim>::step() {
-  if (p_.reorder_every > 0 && steps_ % p_.reorder_every == 0) reorder_particles();
-  find_neighbours();
-  compute_density();
-  compute_pressure();
-  compute_accelerations();
-  choose_time_step();
-  integrate();
+  if (p_.reorder_every > 0 && steps_ % p_.reorder_every == 0) reorder_particles();  // option: memory order
+  find_neighbours();        // §三(三)2: the neighbours within h, one list for all passes
+  compute_density();        // Eq. (17): ρ_i = Σ_j m W_ij (+ Akinci 2012 Eq. (5) at wall particles)
+  compute_pressure();       // Eq. (19): Tait, p = B((ρ/ρ0)^γ − 1)
+  compute_accelerations();  // Eqs. (20), (22): pressure and viscosity forces / m, plus gravity
+  choose_time_step();       // fixed dt, or CFL (Becker & Teschner 2007 Eq. (8))
+  integrate();              // §三(三)7: symplectic Euler, blow-up checks, walls, domain check
   time_ += dt_;
   ++steps_;
 }
@@ -181,7 +170,7 @@ void Wcsph<Dim>::update_density() {
 // sort the particles by a z-index for the same reason). Timed with the neighbour search.
 template <int Dim>
 void Wcsph<Dim>::reorder_particles() {
-  PhaseTimer t(phase_seconds_[kNeighbours]);
+  ScopedTimer t(phase_seconds_[kNeighbours]);
   grid_.build_fitted(fluid_.x.data(), fluid_.size(), grid_lo_, grid_hi_, p_.h);
   fluid_.permute(p_.reorder_order == ReorderOrder::Morton ? grid_.z_order() : grid_.sorted_order());
 }
@@ -190,7 +179,7 @@ void Wcsph<Dim>::reorder_particles() {
 // and forces (seed §三(三)2 searched the blocks once per pass and copied the particles).
 template <int Dim>
 void Wcsph<Dim>::find_neighbours() {
-  PhaseTimer t(phase_seconds_[kNeighbours]);
+  ScopedTimer t(phase_seconds_[kNeighbours]);
   const std::size_t n = fluid_.size();
   // The grid spans the particles' bounding box (never more than the box plus the margin),
   // so that a large container does not cost empty cells.
@@ -203,7 +192,7 @@ void Wcsph<Dim>::find_neighbours() {
 // 3D), the particle itself included; wall particles add Ψ_b W_ib (Akinci 2012 Eq. (5)).
 template <int Dim>
 void Wcsph<Dim>::compute_density() {
-  PhaseTimer t(phase_seconds_[kDensity]);
+  ScopedTimer t(phase_seconds_[kDensity]);
   // Local copies and raw pointers: the stores to ρ could alias the members otherwise, and
   // the compiler would reload them in the pair loop.
   const Kernel<Dim> w = w_density_;
@@ -234,7 +223,7 @@ void Wcsph<Dim>::compute_density() {
 // Eq. (19): p = B((ρ/ρ0)^γ − 1), and p/ρ² for Eq. (20).
 template <int Dim>
 void Wcsph<Dim>::compute_pressure() {
-  PhaseTimer t(phase_seconds_[kPressure]);
+  ScopedTimer t(phase_seconds_[kPressure]);
   const TaitEos eos = eos_;
   const double* rho = fluid_.rho.data();
   double *p_out = fluid_.p.data(), *p_rho2 = fluid_.p_rho2.data();
@@ -261,7 +250,7 @@ void Wcsph<Dim>::compute_pressure() {
 // pairwise terms are exactly antisymmetric, so momentum is conserved to round-off.
 template <int Dim>
 void Wcsph<Dim>::compute_accelerations() {
-  PhaseTimer t(phase_seconds_[kAccelerations]);
+  ScopedTimer t(phase_seconds_[kAccelerations]);
   const Kernel<Dim> wp = w_pressure_, wv = w_viscosity_;
   const double m = fluid_.mass, damping = p_.damping;
   const bool viscous = p_.viscosity > 0.0;  // skip the ∇²W pass when μ = 0
@@ -325,90 +314,100 @@ void Wcsph<Dim>::choose_time_step() {
 }
 
 // The end of the step, one pass over the particles (each is independent here, so the pass
-// gives the same state as four separate loops; measured on the seed 2D block, bench/sph:
-// 55 µs per step as four passes with their reductions, 31 µs as one, on one thread; 68 and
-// 25 µs on two):
+// gives the same state as four separate loops — integrate_in_passes, which the tests compare
+// bit for bit; measured on the seed 2D block, bench/sph: 55 µs per step as four passes with
+// their reductions, 31 µs as one, on one thread; 68 and 25 µs on two). Per particle:
 //
-// Symplectic Euler (seed §三(三)7): v ← v + dt a, then x ← x + dt v with the new velocity;
-// the framework's per-component velocity clamp when max_velocity > 0.
+//   advance_symplectic_euler  seed §三(三)7: v ← v + dt a, then x ← x + dt v with the new
+//                             velocity; the framework's per-component clamp when max_velocity > 0.
+//   state_is_finite,          blow-up checks of the integrated state: NaN, runaway kinetic energy.
+//   kinetic_energy_of         They see the state before the walls act, because a clamp wall would
+//                             hide an explosion by stopping the particles it throws out (the seed's
+//                             "particles fly out"). The energy limit is finite (init); with gravity
+//                             1e300 it was not, and the clamped particles piled up at the floor in a
+//                             run that ended "normally": validate now bounds gravity and the other scales.
+//   Wall::apply               the wall model (boundary/box_walls.h): clamp, framework, or the guard
+//                             clamp of the wall particles (counted by wall_clamps()).
+//   outside_domain            particles outside the box + margin.
 //
-// Blow-up checks of the integrated state: NaN, runaway kinetic energy. They see the state
-// before the walls act, because a clamp wall would hide an explosion by stopping the
-// particles it throws out (the seed's "particles fly out"). The energy limit is finite
-// (init); with gravity 1e300 it was not, and the clamped particles piled up at the floor in
-// a run that ended "normally": validate now bounds gravity and the other scales.
-//
-// Walls of the box:
-//  clamp      seed §三(三)7: a particle past a wall is put back at the wall + eps, and its
-//             normal velocity becomes −restitution × itself (seed: 0; §三(六): −0.7).
-//  framework  framework-facts §2.3: within h of a wall the normal velocity is turned inward
-//             and the whole velocity scaled by `attenuation`; the position is clamped to
-//             [lo + h + eps, hi − h − eps].
-//  particles  the wall particles act through the density and pressure passes; the clamp
-//             (restitution 0) stays as a guard, because a free-surface particle has p = 0
-//             and feels no wall force: without it such a particle can enter the wall layers,
-//             get compressed there and be thrown out. wall_clamps() counts its uses.
-//
-// Then particles outside the box + margin. A blow-up stops the run with the step, the phase
-// and the cause (never half-written results), in this order: non-finite state, runaway
-// energy, particles out of the domain; all in phase "integrate" (the accelerations it
-// integrates were finite: the accelerations pass checks them).
+// A blow-up stops the run with the step, the phase and the cause (never half-written results),
+// in this order: non-finite state, runaway energy, particles out of the domain; all in phase
+// "integrate" (the accelerations it integrates were finite: the accelerations pass checks them).
 template <int Dim>
 void Wcsph<Dim>::integrate() {
-  PhaseTimer t(phase_seconds_[kIntegrate]);
-  const double dt = dt_, vmax = p_.max_velocity, half_m = 0.5 * fluid_.mass;
-  const double eps = p_.wall_eps, h = p_.h, att = p_.attenuation, margin = margin_;
-  const double e = p_.walls == WallModel::Particles ? 0.0 : p_.restitution;
-  const bool framework = p_.walls == WallModel::Framework;
+  ScopedTimer t(phase_seconds_[kIntegrate]);
+  BoxWalls<Dim> walls;
+  walls.lo = box_lo_;
+  walls.hi = box_hi_;
+  walls.eps = p_.wall_eps;
+  walls.h = p_.h;
+  walls.attenuation = p_.attenuation;
+  walls.restitution = p_.restitution;
+  const IntegrateTotals totals = dispatch_wall_model(p_.walls, [&]<class Wall>() {
+    return integrate_loop_ == IntegrateLoop::Fused ? integrate_fused<Wall>(walls) : integrate_in_passes<Wall>(walls);
+  });
+  check_integrated_state(totals);
+}
+
+template <int Dim>
+template <class Wall>
+typename Wcsph<Dim>::IntegrateTotals Wcsph<Dim>::integrate_fused(const BoxWalls<Dim>& walls) {
+  const double dt = dt_, vmax = p_.max_velocity, half_m = 0.5 * fluid_.mass, margin = margin_;
   const V lo = box_lo_, hi = box_hi_;
   V *xs = fluid_.x.data(), *vs = fluid_.v.data();
   const V* as = fluid_.a.data();
   const double* rho = fluid_.rho.data();
-  struct ChunkResult {
-    double kinetic = 0.0;
-    std::int64_t clamps = 0;
-    bool bad = false, out = false;
-  };
-  std::vector<ChunkResult> results(chunk_count(fluid_.size()));
+  std::vector<IntegrateTotals> chunks(chunk_count(fluid_.size()));
   for_each_chunk(fluid_.size(), [&](std::size_t first, std::size_t last) {
-    ChunkResult r;
+    IntegrateTotals r;
     for (std::size_t i = first; i < last; ++i) {
-      V v = vs[i] + as[i] * dt;
-      if (vmax > 0)
-        for (int a = 0; a < Dim; ++a) v[a] = std::clamp(v[a], -vmax, vmax);
-      V x = xs[i] + v * dt;
-      r.bad |= !all_finite(x) || !all_finite(v) || !std::isfinite(rho[i]);
-      r.kinetic += half_m * length_squared(v);
-      if (framework) {
-        bool near = false;
-        for (int a = 0; a < Dim; ++a) {
-          if (x[a] < lo[a] + h) { v[a] = std::abs(v[a]); near = true; }
-          if (x[a] > hi[a] - h) { v[a] = -std::abs(v[a]); near = true; }
-        }
-        if (near) v *= att;
-        for (int a = 0; a < Dim; ++a) x[a] = std::clamp(x[a], lo[a] + h + eps, hi[a] - h - eps);
-      } else {
-        bool clamped = false;
-        for (int a = 0; a < Dim; ++a) {
-          if (x[a] <= lo[a]) { x[a] = lo[a] + eps; if (v[a] < 0) v[a] = -e * v[a]; clamped = true; }
-          if (x[a] >= hi[a]) { x[a] = hi[a] - eps; if (v[a] > 0) v[a] = -e * v[a]; clamped = true; }
-        }
-        r.clamps += clamped;
-      }
-      for (int a = 0; a < Dim; ++a) r.out |= x[a] < lo[a] - margin || x[a] > hi[a] + margin;
+      V x = xs[i], v = vs[i];
+      advance_symplectic_euler(x, v, as[i], dt, vmax);
+      r.bad |= !state_is_finite(x, v, rho[i]);
+      r.kinetic += kinetic_energy_of(v, half_m);
+      r.clamps += Wall::apply(walls, x, v);
+      r.out |= outside_domain(x, lo, hi, margin);
       xs[i] = x;
       vs[i] = v;
     }
-    results[first / chunk_size(fluid_.size())] = r;
+    chunks[first / chunk_size(fluid_.size())] = r;
   });
   // Chunk sums in chunk order: the kinetic energy does not depend on the thread count.
-  ChunkResult all;
-  for (const ChunkResult& r : results) {
+  IntegrateTotals all;
+  for (const IntegrateTotals& r : chunks) {
     all.kinetic += r.kinetic;
     all.clamps += r.clamps;
     all.bad |= r.bad;
     all.out |= r.out;
   }
+  return all;
+}
+
+// The same rules as integrate_fused, one plain serial pass each; the kinetic energy summed per
+// chunk and then in chunk order, as the fused pass does, so the two give the same bits.
+template <int Dim>
+template <class Wall>
+typename Wcsph<Dim>::IntegrateTotals Wcsph<Dim>::integrate_in_passes(const BoxWalls<Dim>& walls) {
+  const std::size_t n = fluid_.size();
+  std::vector<V>& x = fluid_.x;
+  std::vector<V>& v = fluid_.v;
+  IntegrateTotals all;
+  for (std::size_t i = 0; i < n; ++i) advance_symplectic_euler(x[i], v[i], fluid_.a[i], dt_, p_.max_velocity);
+  std::vector<double> chunk_kinetic(chunk_count(n), 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    all.bad |= !state_is_finite(x[i], v[i], fluid_.rho[i]);
+    chunk_kinetic[i / chunk_size(n)] += kinetic_energy_of(v[i], 0.5 * fluid_.mass);
+  }
+  for (double k : chunk_kinetic) all.kinetic += k;
+  for (std::size_t i = 0; i < n; ++i) all.clamps += Wall::apply(walls, x[i], v[i]);
+  for (std::size_t i = 0; i < n; ++i) all.out |= outside_domain(x[i], box_lo_, box_hi_, margin_);
+  return all;
+}
+
+// The blow-up checks of integrate, in their order: non-finite state, runaway energy, particles
+// out of the domain.
+template <int Dim>
+void Wcsph<Dim>::check_integrated_state(const IntegrateTotals& all) {
   if (all.bad) throw BlowUpError(steps_, "integrate", "non-finite position, velocity or density");
   if (!(all.kinetic <= energy_limit_))
     throw BlowUpError(steps_, "integrate", "runaway kinetic energy " + num(all.kinetic) + " J > limit " +

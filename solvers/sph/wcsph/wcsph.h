@@ -9,12 +9,13 @@
 //   compute_density        Eq. (17) with the poly6 kernel (18)/(23) (+ wall particles, Akinci 2012)
 //   compute_pressure       Tait, Eq. (19)
 //   compute_accelerations  pressure (20) with ∇W (21)/(24)/(26), viscosity (22) with ∇²W (25), gravity
-//   choose_time_step       fixed, or CFL dt ≤ λ h / (c0 + v_max)
-//   integrate              one pass, per particle (they are independent here):
-//                            symplectic Euler: v += dt a, x += dt v_new
-//                            blow-up check: NaN, runaway kinetic energy (before the walls act)
-//                            walls: seed clamp with restitution, or the framework's variant
-//                            domain check: particles outside the box + margin
+//   choose_time_step       fixed, or CFL dt ≤ λ h / (c0 + v_max) (Becker & Teschner 2007 Eq. (8))
+//   integrate              one pass, per particle (they are independent here), the rules of
+//                          integrate_rules.h and boundary/box_walls.h:
+//                            advance_symplectic_euler: v += dt a, x += dt v_new (§三(三)7)
+//                            state_is_finite, kinetic_energy_of: blow-up checks (before the walls act)
+//                            the wall rule of `walls`: clamp, framework, or the wall particles' guard
+//                            outside_domain: particles outside the box + margin
 //                          then BlowUpError for the first failed check, in that order
 //
 // A blow-up is a BlowUpError(step, phase, cause) of the phase where it shows first: a
@@ -31,6 +32,7 @@
 
 #include "core/vec.h"
 #include "sph/boundary/akinci2012.h"
+#include "sph/boundary/box_walls.h"
 #include "sph/eos/tait.h"
 #include "sph/kernels/kernel.h"
 #include "sph/neighbors/uniform_grid.h"
@@ -86,6 +88,11 @@ class Wcsph {
   // Runs only the neighbour and density passes (tests, initial diagnostics).
   void update_density();
 
+  // How integrate() loops: one fused pass (the default, fast), or the rules as separate plain
+  // passes over the particles, the readable reference the tests compare bit for bit with it.
+  enum class IntegrateLoop { Fused, Passes };
+  void set_integrate_loop(IntegrateLoop loop) { integrate_loop_ = loop; }
+
  private:
   void init(std::vector<V> x, std::vector<V> v);
   void reorder_particles();
@@ -95,6 +102,17 @@ class Wcsph {
   void compute_accelerations();
   void choose_time_step();
   void integrate();
+  // What the end-of-step loop found: the sums and flags of the blow-up checks.
+  struct IntegrateTotals {
+    double kinetic = 0.0;
+    std::int64_t clamps = 0;
+    bool bad = false, out = false;
+  };
+  template <class Wall>
+  IntegrateTotals integrate_fused(const BoxWalls<Dim>& walls);
+  template <class Wall>
+  IntegrateTotals integrate_in_passes(const BoxWalls<Dim>& walls);
+  void check_integrated_state(const IntegrateTotals& totals);
 
   WcsphParams p_;
   ParticleSet<Dim> fluid_;
@@ -111,6 +129,7 @@ class Wcsph {
   std::int64_t steps_ = 0;
   std::int64_t wall_clamps_ = 0;
   std::array<double, kPhaseCount> phase_seconds_{};
+  IntegrateLoop integrate_loop_ = IntegrateLoop::Fused;
 };
 
 // The rest density a regular lattice of `spacing` gives with kernel w and mass m = 1:

@@ -6,12 +6,6 @@
 #include <cmath>
 
 namespace lumiflow::sph {
-namespace {
-const std::vector<std::pair<std::string, KernelKind>> kKernels = {
-    {"poly6", KernelKind::Poly6}, {"spiky", KernelKind::Spiky}, {"viscosity", KernelKind::Viscosity},
-    {"cubic", KernelKind::CubicSpline}, {"wendland", KernelKind::WendlandC2}};
-}  // namespace
-
 void WcsphParams::read_fields(ParamReader& r) {
   r.get("dim", dim).get("box_lo", box_lo).get("box_hi", box_hi);
   if (r.has("blocks")) {
@@ -25,27 +19,24 @@ void WcsphParams::read_fields(ParamReader& r) {
   }
   r.get("dam_a", dam_a).get("tank_length", tank_length).get("tank_height", tank_height).get("tank_depth", tank_depth);
   r.get("spacing", spacing).get("jitter", jitter).get("h", h).get("rho0", rho0).get("gamma", gamma);
-  r.get_enum("pressure_scale", pressure_scale,
-             {{"stiffness", PressureScale::Stiffness}, {"sound_speed", PressureScale::SoundSpeed}});
+  r.get_enum("pressure_scale", pressure_scale, kPressureScales);
   r.get("stiffness", stiffness).get("sound_speed", sound_speed).get("clamp_negative_pressure", clamp_negative_pressure);
-  r.get_enum("density_kernel", density_kernel, kKernels);
-  r.get_enum("pressure_kernel", pressure_kernel, kKernels);
-  r.get_enum("viscosity_kernel", viscosity_kernel, kKernels);
-  r.get_enum("kernel_constants", kernel_constants,
-             {{"exact", KernelConstants::Exact}, {"seed", KernelConstants::Seed}, {"seed3d", KernelConstants::Seed3D}});
+  r.get_enum("density_kernel", density_kernel, kKernelKinds);
+  r.get_enum("pressure_kernel", pressure_kernel, kKernelKinds);
+  r.get_enum("viscosity_kernel", viscosity_kernel, kKernelKinds);
+  r.get_enum("kernel_constants", kernel_constants, kKernelConstantSets);
   r.get("viscosity", viscosity);
-  r.get_enum("viscosity_form", viscosity_form, {{"seed", ViscosityForm::Seed}, {"muller", ViscosityForm::Muller}});
+  r.get_enum("viscosity_form", viscosity_form, kViscosityForms);
   r.get("gravity", gravity);
-  r.get_enum("mass_rule", mass_rule, {{"volume", MassRule::Volume}, {"lattice", MassRule::Lattice}});
-  r.get("dt", dt).get_enum("time_step", time_step, {{"fixed", TimeStepRule::Fixed}, {"cfl", TimeStepRule::Cfl}});
+  r.get_enum("mass_rule", mass_rule, kMassRules);
+  r.get("dt", dt).get_enum("time_step", time_step, kTimeStepRules);
   r.get("cfl", cfl).get("max_velocity", max_velocity).get("damping", damping);
-  r.get_enum("walls", walls,
-             {{"clamp", WallModel::Clamp}, {"framework", WallModel::Framework}, {"particles", WallModel::Particles}});
+  r.get_enum("walls", walls, kWallModels);
   r.get("restitution", restitution).get("attenuation", attenuation).get("wall_eps", wall_eps);
-  r.get_enum("boundary_volume", boundary_volume, {{"lattice", BoundaryVolume::Lattice}, {"akinci", BoundaryVolume::Akinci}});
+  r.get_enum("boundary_volume", boundary_volume, kBoundaryVolumes);
   r.get("boundary_layers", boundary_layers).get("kinetic_limit", kinetic_limit);
   r.get("reorder_every", reorder_every);
-  r.get_enum("reorder_order", reorder_order, {{"morton", ReorderOrder::Morton}, {"cells", ReorderOrder::Cells}});
+  r.get_enum("reorder_order", reorder_order, kReorderOrders);
 }
 
 double WcsphParams::pressure_b() const {

@@ -37,7 +37,8 @@
 //                           damped by the viscosity term (rate ν k²)
 // Walls
 //   walls          "clamp"  seed: position clamped to the box, normal velocity × −restitution |
-//                  "framework": framework-facts §2.3 | "particles": Akinci et al. 2012
+//                  "framework": framework-facts §2.3 | "particles": Akinci et al. 2012, with the
+//                  clamp (restitution 0) as a guard (boundary/box_walls.h)
 //   restitution    0        seed clamp: 0 (v_n = 0) or 0.7 (v_n → −0.7 v_n)
 //   attenuation    0.7      framework: velocity attenuation; wall_eps 1e-5 m
 //   boundary_layers 0       particles: layers of wall particles (0: ceil(h / spacing))
@@ -47,8 +48,11 @@
 //                  (Akinci 2012 Eq. (4)–(5); meant for a single-layer surface sampling, it
 //                  over-weights the inner layer of a thick wall: +5.8 % density at the floor)
 // Blow-up
-//   kinetic_limit  100      kinetic energy may not exceed this factor × (initial kinetic +
-//                           the potential energy of the box height)
+//   kinetic_limit  100      the kinetic energy after a step may not exceed this factor ×
+//                           (initial kinetic energy + M |g| H + ½ M c0²): M the fluid mass, H the
+//                           box height along gravity's axis, ½ M c0² the energy scale of the EOS
+//                           (Wcsph::init). validate requires a finite bound of it (H the largest
+//                           box extent, the block speeds for the initial kinetic energy)
 // Memory order
 //   reorder_every  0        > 0: every that many steps (from the first) the fluid particles are
 //                           renumbered by their grid cells, and the wall particles once at the
@@ -63,12 +67,15 @@
 //
 // Limits (a value outside them is a ParamError naming its key; the run would be meaningless,
 // overflow an index type or exhaust the memory before it gets anywhere):
-//   spacing 1e-6 … 1e3 m, h ≤ 10 spacings (beyond, a 3D particle has > 4,000 neighbours),
-//   rho0 1e-3 … 1e6, gamma 1 … 20 (ratio^γ stays finite for any ratio a run survives to),
-//   stiffness ≤ 1e12 Pa (water: B = K/γ ≈ 3e8), sound_speed ≤ 1e6 m/s, |gravity| ≤ 1e6 m/s²
-//   per component, viscosity ≤ 1e6, dt ≤ 1e3 s, damping ≤ 1e6 /s, max_velocity ≤ 1e8 m/s,
-//   block velocities ≤ 1e4 m/s per component, kinetic_limit ≤ 1e6, boundary_layers ≤ 16,
-//   wall_eps ≤ h, dam and tank sizes ≤ 1e6 m;
+//   spacing 1e-6 … 1e3 m, spacing ≤ h ≤ 10 spacings (beyond, a 3D particle has > 4,000
+//   neighbours), rho0 1e-3 … 1e6, gamma 1 … 20 (ratio^γ stays finite for any ratio a run
+//   survives to), stiffness 0 < B ≤ 1e12 Pa (water: B = K/γ ≈ 3e8) or 0 < sound_speed ≤ 1e6 m/s
+//   (whichever pressure_scale uses), |gravity| ≤ 1e6 m/s² per component, 0 ≤ viscosity ≤ 1e6,
+//   0 < dt ≤ 1e3 s, cfl in (0, 1], jitter, restitution, attenuation in [0, 1], damping ≤ 1e6 /s,
+//   max_velocity ≤ 1e8 m/s, block velocities ≤ 1e4 m/s per component, 1 < kinetic_limit ≤ 1e6,
+//   boundary_layers 0 … 16, 0 ≤ wall_eps ≤ h, reorder_every ≥ 0; container extents ≤ 1e7 m per
+//   axis; dam break: 2 spacings ≤ dam_a ≤ 1e6 m, 6 dam_a ≤ tank_length ≤ 1e7 m,
+//   2 dam_a ≤ tank_height ≤ 1e7 m, 0 < tank_depth ≤ 1e7 m (3D);
 //   at most kMaxBlocks blocks, none overlapping another (coincident particles feel no force
 //   between them and would move as one); at most kMaxParticles fluid and as many wall
 //   particles (32-bit particle indices); the neighbour grid over the box and its margin at
@@ -77,20 +84,35 @@
 //   The derived sound speed, particle mass and blow-up energy limit must be finite.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/param_reader.h"
+#include "sph/boundary/box_walls.h"
 #include "sph/kernels/kernel.h"
 
 namespace lumiflow::sph {
 
-enum class PressureScale { Stiffness, SoundSpeed };
+// Each choice with its table: the names read, listed in errors (ParamReader::get_enum), and
+// their values. The kernels' tables are in kernels/kernel.h, the walls' in boundary/box_walls.h.
+enum class PressureScale { Stiffness, SoundSpeed };  // B of the Tait EOS (eos/tait.h)
+inline const std::vector<std::pair<std::string, PressureScale>> kPressureScales = {
+    {"stiffness", PressureScale::Stiffness}, {"sound_speed", PressureScale::SoundSpeed}};
 enum class ViscosityForm { Seed, Muller };
+inline const std::vector<std::pair<std::string, ViscosityForm>> kViscosityForms = {{"seed", ViscosityForm::Seed},
+                                                                                   {"muller", ViscosityForm::Muller}};
 enum class MassRule { Volume, Lattice };
+inline const std::vector<std::pair<std::string, MassRule>> kMassRules = {{"volume", MassRule::Volume},
+                                                                         {"lattice", MassRule::Lattice}};
 enum class TimeStepRule { Fixed, Cfl };
-enum class WallModel { Clamp, Framework, Particles };
+inline const std::vector<std::pair<std::string, TimeStepRule>> kTimeStepRules = {{"fixed", TimeStepRule::Fixed},
+                                                                                 {"cfl", TimeStepRule::Cfl}};
 enum class BoundaryVolume { Lattice, Akinci };
+inline const std::vector<std::pair<std::string, BoundaryVolume>> kBoundaryVolumes = {
+    {"lattice", BoundaryVolume::Lattice}, {"akinci", BoundaryVolume::Akinci}};
 enum class ReorderOrder { Morton, Cells };
+inline const std::vector<std::pair<std::string, ReorderOrder>> kReorderOrders = {{"morton", ReorderOrder::Morton},
+                                                                                 {"cells", ReorderOrder::Cells}};
 
 inline constexpr double kMaxParticles = 2147483647.0;  // 2^31 − 1: 32-bit indices, UINT32_MAX reserved
 inline constexpr double kMaxGridCells = 2147483647.0;
