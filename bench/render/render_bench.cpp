@@ -213,18 +213,16 @@ void BM_Frame(benchmark::State& st) {
   st.counters["rays/s"] = benchmark::Counter(double(rays.total()) * double(st.iterations()), benchmark::Counter::kIsRate);
 }
 
-// Whitted's skips on and off, one thread, 250×250: range(0) scene (1 path_tracing_cornel:
-// Lambertian only; 2 whitted_cornell), range(1) variant (0 exact, 1 seed), range(2)
-// 0 every skip on (default), 1 scene-feature skips off (reflection/refraction decided per
-// material only), 2 negligible-weight cut off (min_weight 0, exact only). The ray counters
-// say what each skip saves; the image is the same up to the min_weight bias.
+// Whitted's negligible-weight cut on and off, one thread, 250×250: range(0) scene
+// (1 path_tracing_cornel: Lambertian only; 2 whitted_cornell), range(1) variant (0 exact,
+// 1 seed), range(2) 0 the cut on (min_weight 1e-4, default), 1 off (min_weight 0, exact
+// only). The ray counters say what the cut saves; the image is the same up to its bias.
 void BM_WhittedSkips(benchmark::State& st) {
   const Scene& s = scene(int(st.range(0)));
   RenderSettings rs;
   rs.width = rs.height = 250;
   if (st.range(1) == 1) rs.whitted.variant = WhittedVariant::Seed;
-  if (st.range(2) == 1) rs.whitted.feature_skips = false;
-  if (st.range(2) == 2) rs.whitted.min_weight = 0.0;
+  if (st.range(2) == 1) rs.whitted.min_weight = 0.0;
   ThreadScope scope(1);
   RayCounts rays;
   for (auto _ : st) {
@@ -232,15 +230,15 @@ void BM_WhittedSkips(benchmark::State& st) {
     rays = o.rays;
     benchmark::DoNotOptimize(o.mean.data());
   }
-  const char* modes[] = {"all skips", "no feature skips", "no weight cut"};
+  const char* modes[] = {"weight cut", "no weight cut"};
   st.SetLabel(std::string(kSceneNames[st.range(0)]) + (st.range(1) == 1 ? " seed, " : " exact, ") + modes[st.range(2)]);
   st.counters["rays"] = benchmark::Counter(double(rays.total()));
   st.counters["secondary"] = benchmark::Counter(double(rays.secondary));
 }
 BENCHMARK(BM_WhittedSkips)
-    ->Args({1, 0, 0})->Args({1, 0, 1})->Args({1, 1, 0})->Args({1, 1, 1})
-    ->Args({2, 0, 0})->Args({2, 0, 1})->Args({2, 0, 2})->Args({2, 1, 0})->Args({2, 1, 1})
-    ->ArgNames({"scene", "variant", "skips"})->Unit(benchmark::kMillisecond);
+    ->Args({1, 0, 0})->Args({1, 1, 0})
+    ->Args({2, 0, 0})->Args({2, 0, 1})->Args({2, 1, 0})
+    ->ArgNames({"scene", "variant", "no_weight_cut"})->Unit(benchmark::kMillisecond);
 
 constexpr int kAuto = int(Accel::Auto), kBvh = int(Accel::Bvh), kNone = int(Accel::None);
 

@@ -282,17 +282,5 @@ TEST(RayCast, NRendererSemantics) {
   EXPECT_EQ(o.rays.secondary, 0);
 }
 
-TEST(Whitted, SkipsWhatTheSceneDoesNotNeed) {
-  Scene s = load_scene(kScenes / "path_tracing_cornel.json");  // Lambertian only
-  s.point_lights.push_back({Vec3(1.0), {0, 273, 1028}});
-  s.prepare();
-  RenderSettings rs;
-  rs.width = rs.height = 20;
-  EXPECT_EQ(render(s, rs, 0).rays.secondary, 0);
-  Scene w = load_scene(kScenes / "whitted_cornell.json");
-  w.prepare();
-  EXPECT_GT(render(w, rs, 0).rays.secondary, 0);
-}
-
 }  // namespace
 }  // namespace lumiflow::render

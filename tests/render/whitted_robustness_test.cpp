@@ -27,7 +27,6 @@ struct RecursiveWhitted {
   const WhittedParams& p;
   Rng& rng;
   RayCounts& counts;
-  bool need_reflect, need_refract;
 
   Vec3 local(const Material& m, const Vec3& p_hit, const Vec3& v, const Vec3& n, bool seed) {
     Vec3 c{0.0, 0.0, 0.0};
@@ -79,11 +78,11 @@ struct RecursiveWhitted {
       case MaterialKind::Phong:
       case MaterialKind::BlinnPhong: {
         Vec3 c = m.emission + local(m, hit.p, -ray.d, nf, false);
-        if (need_reflect) c += m.specular * recurse(reflect(ray.d, nf), weight * m.specular);
+        c += m.specular * recurse(reflect(ray.d, nf), weight * m.specular);
         return c;
       }
       case MaterialKind::Conductor:
-        return m.emission + (need_reflect ? m.reflect * recurse(reflect(ray.d, nf), weight * m.reflect) : Vec3(0.0));
+        return m.emission + m.reflect * recurse(reflect(ray.d, nf), weight * m.reflect);
       case MaterialKind::Dielectric: {
         const double eta_i = front ? 1.0 : m.ior, eta_t = front ? m.ior : 1.0;
         const double F = fresnel_dielectric(-dot(ray.d, nf), eta_i, eta_t);
@@ -105,11 +104,11 @@ struct RecursiveWhitted {
     Material local_m = m;
     if (!mirror) local_m.kind = MaterialKind::Lambertian;
     Vec3 c = m.emission + local(local_m, hit.p, -ray.d, hit.n, true);
-    if ((mirror || glass) && need_reflect) {
+    if (mirror || glass) {
       const double d = decay * 0.8;
       if (d >= 1e-5) c += trace({hit.p, reflect(ray.d, hit.n)}, depth + 1, Vec3(1.0), d);
     }
-    if (glass && need_refract) {
+    if (glass) {
       const double d = decay * 0.7;
       const bool front = dot(ray.d, hit.n) < 0.0;
       const Vec3 nf = front ? hit.n : -hit.n;
@@ -122,9 +121,7 @@ struct RecursiveWhitted {
 };
 
 Vec3 recursive_whitted(const Scene& s, const Ray& ray, const WhittedParams& p, Rng& rng, RayCounts& counts) {
-  const bool all = !p.feature_skips;
-  RecursiveWhitted w{s, p, rng, counts, all || s.features().specular || s.features().dielectric,
-                     all || s.features().dielectric};
+  RecursiveWhitted w{s, p, rng, counts};
   return w.trace(ray, 0, Vec3(1.0), 1.0);
 }
 
@@ -159,7 +156,6 @@ TEST(WhittedStack, SameBitsAsTheRecursion) {
   settings[5].roulette.kind = RouletteKind::Throughput;
   settings[5].roulette.min_depth = 1;
   settings[6].variant = WhittedVariant::Seed;
-  settings[6].feature_skips = false;
   settings[6].roulette.kind = RouletteKind::Seed;
   settings[6].roulette.stop_p = 0.02;
   const Camera cam(s.camera);

@@ -1,32 +1,22 @@
 // Helpers shared by the render solver drivers: scene loading (at validate time, to check it
-// and estimate it; at run time with the chosen acceleration), memory estimates, wall-clock
-// timing, image statistics.
+// and estimate it; at run time with the chosen acceleration), memory estimates, image
+// statistics (wall-clock timing: core/stopwatch.h).
 #pragma once
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "core/image.h"
+#include "core/stopwatch.h"
 #include "harness/solver.h"
 #include "render/integrators/render.h"
 #include "render/scene/scene_io.h"
 
 namespace lumiflow::render {
-
-class Stopwatch {
- public:
-  Stopwatch() : start_(std::chrono::steady_clock::now()) {}
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_;
-};
 
 // The scene named by parameter `key`, read in a driver's read(). The harness calls read()
 // to validate a case before anything runs, so a scene or mesh that cannot be used fails
@@ -61,6 +51,29 @@ inline Scene take_prepared(const std::shared_ptr<Scene>& loaded, const RenderSet
   scene.prepare(s.accel, s.bvh_min_primitives);
   return scene;
 }
+
+// A render whose wall-clock time goes to the case's timing `timing` (timings are never
+// results, so the render itself is exactly render()'s).
+inline RenderOutput timed_render(const Scene& scene, const RenderSettings& s, std::uint64_t seed,
+                                 harness::CaseOutputs& out, const std::string& timing) {
+  const Stopwatch watch;
+  RenderOutput r = render(scene, s, seed);
+  out.timing(timing, watch.seconds());
+  return r;
+}
+
+// Writes a render's mean as image `name` (NRenderer's display), with its variance where the
+// case has one to give.
+inline void write_render(harness::CaseOutputs& out, const std::string& name, RenderOutput&& r, bool with_variance) {
+  if (with_variance)
+    out.image_with_variance(name, std::move(r.mean), std::move(r.variance_of_mean), harness::Display::Sqrt);
+  else
+    out.image(name, std::move(r.mean), harness::Display::Sqrt);
+}
+
+// The seed of a converged reference render: its streams independent of the image's, so
+// that the error against it is not correlated noise.
+inline std::uint64_t reference_seed(std::uint64_t seed) { return seed + 0x9e3779b9ULL; }
 
 // Images of the rendered size alive at a case's peak: `images` of 3 float channels (a
 // render keeps its mean and its variance; the harness then writes each output image as PFM

@@ -26,7 +26,7 @@ struct DielectricParams {
 
   void read(ParamReader& r) {
     r.require_path("scene", scene);
-    r.get_in("width", width, 0, kMaxImageSide).get_in("height", height, 0, kMaxImageSide);  // 0: the scene's
+    read_image_size(r, width, height);
     r.get_in("max_depth", max_depth, 0, kMaxDepth);
     r.get("min_weight", min_weight);
     r.check("min_weight", min_weight >= 0, "a weight >= 0");
@@ -51,14 +51,10 @@ struct DielectricParams {
 void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
   RenderSettings s = p.settings();
   const Scene scene = take_prepared(p.loaded, s, ctx.out);
-  const Stopwatch te;
-  RenderOutput exact = render(scene, s, ctx.seed);
-  ctx.out.timing("exact_s", te.seconds());
+  RenderOutput exact = timed_render(scene, s, ctx.seed, ctx.out, "exact_s");
   ctx.progress.steps(1, 2);
   s.whitted.variant = WhittedVariant::Seed;
-  const Stopwatch ts;
-  RenderOutput seed = render(scene, s, ctx.seed);
-  ctx.out.timing("seed_s", ts.seconds());
+  RenderOutput seed = timed_render(scene, s, ctx.seed, ctx.out, "seed_s");
   ctx.progress.steps(2, 2);
 
   Image diff(exact.mean.width(), exact.mean.height(), 3);

@@ -14,7 +14,9 @@
 // figure shows their time).
 // Outputs: image "image" with its variance (0 for deterministic methods); metrics rmse, rmse_debiased, rays_*; timings render_s, reference_s.
 #include <cmath>
+#include <string_view>
 
+#include "render/choices.h"
 #include "render/drivers/common.h"
 #include "render/drivers/render_solvers.h"
 #include "render/limits.h"
@@ -24,6 +26,22 @@ namespace {
 
 enum class Method { RayCast, Whitted, PathSeed, PathDefault };
 
+struct MethodChoice {
+  std::string_view name;
+  std::string_view description;
+  Method value;
+  IntegratorKind integrator;
+  PathVariant path_variant;  // path tracers only
+};
+
+const MethodChoice kMethods[] = {
+    {"ray_cast", "ray cast on point_scene", Method::RayCast, IntegratorKind::RayCast, PathVariant::Default},
+    {"whitted", "Whitted on point_scene", Method::Whitted, IntegratorKind::Whitted, PathVariant::Default},
+    {"path_seed", "the seed's path tracer on path_scene", Method::PathSeed, IntegratorKind::Path, PathVariant::Seed},
+    {"path_default", "the default path tracer on path_scene", Method::PathDefault, IntegratorKind::Path,
+     PathVariant::Default},
+};
+
 struct CompareParams {
   Method method = Method::PathDefault;
   std::filesystem::path point_scene, path_scene;
@@ -31,13 +49,13 @@ struct CompareParams {
 
   std::shared_ptr<Scene> point_loaded, path_loaded;  // the scenes as read() found them
 
-  bool path() const { return method == Method::PathSeed || method == Method::PathDefault; }
+  const MethodChoice& choice() const { return choice_of(kMethods, method); }
+  bool path() const { return choice().integrator == IntegratorKind::Path; }
 
   void read(ParamReader& r) {
-    r.get_enum("method", method, {{"ray_cast", Method::RayCast}, {"whitted", Method::Whitted},
-                                  {"path_seed", Method::PathSeed}, {"path_default", Method::PathDefault}});
+    r.get_enum("method", method, choice_names(kMethods));
     r.require_path("point_scene", point_scene).require_path("path_scene", path_scene);
-    r.get_in("width", width, 0, kMaxImageSide).get_in("height", height, 0, kMaxImageSide);  // 0: the scene's
+    read_image_size(r, width, height);
     r.get_in("spp", spp, 1, kMaxSamplesPerPixel).get_in("max_depth", max_depth, 0, kMaxDepth);
     r.get_in("ref_spp", ref_spp, 2, kMaxSamplesPerPixel);
     r.finish();
@@ -48,7 +66,7 @@ struct CompareParams {
     s.height = height;
     // Path: the reference's and the image's mean and variance; else one render, written.
     estimate_images(r, s, path() ? *path_loaded : *point_loaded, path() ? 4.0 : 2.0 + kImagesWrittenAtOnce);
-    if (method == Method::Whitted) {
+    if (choice().integrator == IntegratorKind::Whitted) {
       s.integrator = IntegratorKind::Whitted;
       check_whitted_tree(r, s.whitted, *point_loaded);
       estimate_whitted_stack(r, s);
@@ -63,15 +81,13 @@ void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
   const bool path = p.path();
   const Scene scene = take_prepared(path ? p.path_loaded : p.point_loaded, s, ctx.out);
   if (!path) {
-    s.integrator = p.method == Method::RayCast ? IntegratorKind::RayCast : IntegratorKind::Whitted;
-    const Stopwatch t;
-    RenderOutput r = render(scene, s, ctx.seed);
-    ctx.out.timing("render_s", t.seconds());
+    s.integrator = p.choice().integrator;
+    RenderOutput r = timed_render(scene, s, ctx.seed, ctx.out, "render_s");
     ctx.out.timing("reference_s", 0.0);
     ctx.out.metric("rmse", 0.0);
     ctx.out.metric("rmse_debiased", 0.0);
     ray_metrics(ctx.out, r.rays);
-    ctx.out.image_with_variance("image", std::move(r.mean), std::move(r.variance_of_mean), harness::Display::Sqrt);
+    write_render(ctx.out, "image", std::move(r), true);
     return;
   }
   s.integrator = IntegratorKind::Path;
@@ -79,19 +95,10 @@ void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
   s.filter = PixelFilter::Box;
   RenderSettings ref_s = s;
   ref_s.spp = p.ref_spp;
-  const Stopwatch tr;
-  const RenderOutput ref = render(scene, ref_s, ctx.seed + 0x9e3779b9ULL);
-  ctx.out.timing("reference_s", tr.seconds());
-  if (p.method == Method::PathSeed) {
-    s.path.variant = PathVariant::Seed;
-    s.path.sampler = HemisphereSampler::Uniform;
-    s.path.nee = false;
-    s.path.t_min = 1e-6;
-  }
+  const RenderOutput ref = timed_render(scene, ref_s, reference_seed(ctx.seed), ctx.out, "reference_s");
+  set_path_variant(s.path, p.choice().path_variant);
   s.spp = p.spp;
-  const Stopwatch t;
-  RenderOutput r = render(scene, s, ctx.seed);
-  ctx.out.timing("render_s", t.seconds());
+  RenderOutput r = timed_render(scene, s, ctx.seed, ctx.out, "render_s");
   double var_ref = 0;
   for (float v : ref.variance_of_mean.values()) var_ref += v;
   const double e = rmse(r.mean, ref.mean);
@@ -100,7 +107,7 @@ void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
   ray_metrics(ctx.out, r.rays);
   // With one sample the variance is unknown (written as 0): the statistical golden then
   // asks for agreement to 1e-6, which the deterministic streams give.
-  ctx.out.image_with_variance("image", std::move(r.mean), std::move(r.variance_of_mean), harness::Display::Sqrt);
+  write_render(ctx.out, "image", std::move(r), true);
 }
 
 }  // namespace

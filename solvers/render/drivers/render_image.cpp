@@ -43,16 +43,11 @@ void run_render_image(const RenderImageParams& p, harness::CaseContext& ctx) {
   const Stopwatch load;
   const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
   ctx.out.timing("scene_s", load.seconds());
-  const Stopwatch t;
-  RenderOutput r = render(scene, p.settings, ctx.seed);
-  ctx.out.timing("render_s", t.seconds());
+  RenderOutput r = timed_render(scene, p.settings, ctx.seed, ctx.out, "render_s");
   ray_metrics(ctx.out, r.rays);
   ctx.out.metric("mean_radiance", image_mean(r.mean));
   ctx.out.metric("black_fraction", new_black_fraction(r.mean, Image(r.mean.width(), r.mean.height(), 3, 1.0f)));
-  if (p.settings.spp > 1)
-    ctx.out.image_with_variance("image", std::move(r.mean), std::move(r.variance_of_mean), harness::Display::Sqrt);
-  else
-    ctx.out.image("image", std::move(r.mean), harness::Display::Sqrt);
+  write_render(ctx.out, "image", std::move(r), p.settings.spp > 1);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 // rays_* (deterministic), rays_saved_fraction (1 − rays per sample / reference's),
 // efficiency_rays = 1 / (MSE × rays_total); timings render_s, reference_s.
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "render/drivers/common.h"
@@ -34,25 +35,22 @@ struct RouletteStudyParams {
     settings.read(r);
     RouletteParams& rp = settings.path.roulette;
     const auto colon = rr.find(':');
-    const std::string kind = rr.substr(0, colon);
-    const std::string value = colon == std::string::npos ? "" : rr.substr(colon + 1);
-    double v = 0;
-    if (!value.empty()) {
+    const std::string name = rr.substr(0, colon);
+    std::optional<double> number;
+    if (colon != std::string::npos && colon + 1 < rr.size()) {
       std::string problem;
-      const auto parsed = parse_double(value, problem);  // all of it: "0.5abc" is not 0.5
-      r.check("rr", parsed.has_value(), "\"<kind>[:<number>]\" (after the colon: " + problem + ")");
-      v = *parsed;
+      number = parse_double(rr.substr(colon + 1), problem);  // all of it: "0.5abc" is not 0.5
+      r.check("rr", number.has_value(), "\"<kind>[:<number>]\" (after the colon: " + problem + ")");
     }
-    if (kind == "none") rp.kind = RouletteKind::None;
-    else if (kind == "seed") { rp.kind = RouletteKind::Seed; rp.stop_p = value.empty() ? 1e-4 : v; }
-    else if (kind == "fixed") { rp.kind = RouletteKind::Fixed; rp.q = value.empty() ? 0.25 : v; }
-    else if (kind == "throughput") {
-      rp.kind = RouletteKind::Throughput;
-      r.check("rr", value.empty() || (v == std::floor(v) && v >= 0 && v <= kMaxDepth),
-              "throughput:<min_depth> with an integer depth in [0, " + std::to_string(kMaxDepth) + "]");
-      if (!value.empty()) rp.min_depth = static_cast<int>(v);
+    std::string forms;
+    const RouletteChoice* choice = nullptr;
+    for (const RouletteChoice& c : kRouletteChoices) {
+      forms += (forms.empty() ? "" : ", ") + std::string(c.name) + (c.number.empty() ? "" : ":<" + std::string(c.number) + ">");
+      if (c.name == name) choice = &c;
     }
-    else r.check("rr", false, "one of none, seed:<p>, fixed:<q>, throughput:<min_depth>");
+    r.check("rr", choice != nullptr, "one of " + forms);
+    const std::string expected = choice->set(rp, number);
+    r.check("rr", expected.empty(), expected);
     r.check("rr", rp.stop_p >= 0 && rp.stop_p < 1 && rp.q >= 0 && rp.q < 1 && rp.min_depth >= 0,
             "a probability in [0, 1) or a depth >= 0");
     settings.whitted.roulette = rp;
@@ -71,14 +69,10 @@ void run_roulette(const RouletteStudyParams& p, harness::CaseContext& ctx) {
   RenderSettings ref_s = p.settings;
   ref_s.path.roulette = ref_s.whitted.roulette = RouletteParams{};
   ref_s.spp = stochastic ? (p.ref_spp > 0 ? p.ref_spp : 16 * p.settings.spp) : p.settings.spp;
-  const Stopwatch tr;
-  const RenderOutput ref = render(scene, ref_s, ctx.seed + 0x9e3779b9ULL);
-  ctx.out.timing("reference_s", tr.seconds());
+  const RenderOutput ref = timed_render(scene, ref_s, reference_seed(ctx.seed), ctx.out, "reference_s");
   ctx.progress.steps(1, 2);
   // Step 2: the setting under study.
-  const Stopwatch t;
-  RenderOutput img = render(scene, p.settings, ctx.seed);
-  ctx.out.timing("render_s", t.seconds());
+  RenderOutput img = timed_render(scene, p.settings, ctx.seed, ctx.out, "render_s");
   ctx.progress.steps(2, 2);
   // Step 3: error, bias (with its standard error), black dots, rays.
   const double n = static_cast<double>(img.mean.size());
@@ -98,10 +92,7 @@ void run_roulette(const RouletteStudyParams& p, harness::CaseContext& ctx) {
   const double ref_per_sample = double(ref.rays.total()) / ref_s.spp;
   ctx.out.metric("rays_saved_fraction", 1.0 - per_sample / ref_per_sample);
   ctx.out.metric("efficiency_rays", e > 0 ? 1.0 / (e * e * double(img.rays.total())) : 0.0);
-  if (stochastic)
-    ctx.out.image_with_variance("image", std::move(img.mean), std::move(img.variance_of_mean), harness::Display::Sqrt);
-  else
-    ctx.out.image("image", std::move(img.mean), harness::Display::Sqrt);
+  write_render(ctx.out, "image", std::move(img), stochastic);
 }
 
 }  // namespace

@@ -25,15 +25,12 @@ enum class WhittedVariant { Exact, Seed };
 //                     (check_whitted_tree, render.h)
 //   roulette    none  (see roulette.h; the seed's experiment uses "seed", stop_p 1e-4)
 //   t_min       0.01  self-intersection offset in scene units (NRenderer's)
-//   feature_skips true  skip reflection rays in a scene with no specular or dielectric
-//                     material and refraction rays in one with no dielectric (false: decide
-//                     per material only; the benchmark measures both)
+// Which secondary rays a hit spawns is decided by its material's kind alone.
 struct WhittedParams {
   WhittedVariant variant = WhittedVariant::Exact;
   int max_depth = 50;
   double min_weight = 1e-4;
   double t_min = 0.01;
-  bool feature_skips = true;
   RouletteParams roulette;
 };
 Vec3 whitted_radiance(const Scene& scene, const Ray& ray, const WhittedParams& p, Rng& rng, RayCounts& counts);

@@ -10,7 +10,7 @@
 //               "nrenderer": SimplePathTracing's jitter ξ ∈ [−1, 1]² around the corner
 //               default: "corner" for ray_cast/whitted, "box" for path (the seed path
 //               variant defaults to "nrenderer")
-//   whitted_variant "exact"|"seed", max_depth (whitted 50, path 4), min_weight 1e-4, feature_skips true,
+//   whitted_variant "exact"|"seed", max_depth (whitted 50, path 4), min_weight 1e-4,
 //   path_variant "default"|"seed", sampler "cosine"|"uniform" (seed: uniform),
 //   nee (seed: false), mis (true), t_min, roulette, roulette_stop_p, roulette_q, roulette_min_depth,
 //   accel "auto"|"bvh"|"none", bvh_min_primitives 16 (scene.h: the measured crossover)
@@ -53,5 +53,12 @@ struct RenderSettings {
 void check_whitted_tree(const ParamReader& r, const WhittedParams& p, const Scene& scene);
 
 RenderOutput render(const Scene& scene, const RenderSettings& s, std::uint64_t seed);
+
+// Reads width and height (pixels, 0: the scene camera's), each at most kMaxImageSide.
+void read_image_size(ParamReader& r, int& width, int& height);
+
+// Selects a path tracer variant with its defaults of the other path keys (seed: uniform
+// sampler, no next-event estimation, t_min 1e-6), which keys read after it may override.
+void set_path_variant(PathParams& p, PathVariant variant);
 
 }  // namespace lumiflow::render

@@ -8,10 +8,16 @@
 // The two compensated variants are unbiased: E[X / (1 − q) · 1{survive}] = E[X].
 #pragma once
 #include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "core/param_reader.h"
 #include "core/rng.h"
 #include "core/vec.h"
+#include "render/choices.h"
+#include "render/limits.h"
 
 namespace lumiflow::render {
 
@@ -23,16 +29,57 @@ struct RouletteParams {
   double q = 0.25;       // fixed: stop probability per bounce
   int min_depth = 3;     // fixed/throughput: first depth at which roulette may stop a path
 
-  void read(ParamReader& r, const std::string& prefix) {
-    r.get_enum(prefix + "roulette", kind,
-               {{"none", RouletteKind::None}, {"seed", RouletteKind::Seed}, {"fixed", RouletteKind::Fixed},
-                {"throughput", RouletteKind::Throughput}});
-    r.get(prefix + "roulette_stop_p", stop_p).get(prefix + "roulette_q", q).get(prefix + "roulette_min_depth", min_depth);
-    r.check(prefix + "roulette_stop_p", stop_p >= 0 && stop_p < 1, "a probability in [0, 1)");
-    r.check(prefix + "roulette_q", q >= 0 && q < 1, "a probability in [0, 1)");
-    r.check(prefix + "roulette_min_depth", min_depth >= 0, "a depth >= 0");
-  }
+  void read(ParamReader& r, const std::string& prefix);
 };
+
+// The roulette variants. roulette_study names a setting in one string, "<name>[:<number>]":
+// `set` applies it (number: the part after the colon, if any) and returns "" or, when the
+// variant does not take that number, what it expected; `number` names what the number sets.
+struct RouletteChoice {
+  std::string_view name;
+  std::string_view description;
+  RouletteKind value;
+  std::string_view number;
+  std::string (*set)(RouletteParams& p, std::optional<double> number);
+};
+
+inline constexpr RouletteChoice kRouletteChoices[] = {
+    {"none", "never stop early (paths end at the depth cap)", RouletteKind::None, "",
+     [](RouletteParams& p, std::optional<double>) -> std::string {
+       p.kind = RouletteKind::None;
+       return "";
+     }},
+    {"seed", "the seed report's: stop with stop_p at every call, no compensation (biased)", RouletteKind::Seed,
+     "stop_p",
+     [](RouletteParams& p, std::optional<double> v) -> std::string {
+       p.kind = RouletteKind::Seed;
+       p.stop_p = v.value_or(RouletteParams{}.stop_p);
+       return "";
+     }},
+    {"fixed", "from min_depth on, stop with q and divide survivors by 1 - q", RouletteKind::Fixed, "q",
+     [](RouletteParams& p, std::optional<double> v) -> std::string {
+       p.kind = RouletteKind::Fixed;
+       p.q = v.value_or(RouletteParams{}.q);
+       return "";
+     }},
+    {"throughput", "from min_depth on, q = 1 - max component of the throughput (pbrt-v4)", RouletteKind::Throughput,
+     "min_depth",
+     [](RouletteParams& p, std::optional<double> v) -> std::string {
+       if (v && !(*v == std::floor(*v) && *v >= 0 && *v <= kMaxDepth))
+         return "throughput:<min_depth> with an integer depth in [0, " + std::to_string(kMaxDepth) + "]";
+       p.kind = RouletteKind::Throughput;
+       if (v) p.min_depth = static_cast<int>(*v);
+       return "";
+     }},
+};
+
+inline void RouletteParams::read(ParamReader& r, const std::string& prefix) {
+  r.get_enum(prefix + "roulette", kind, choice_names(kRouletteChoices));
+  r.get(prefix + "roulette_stop_p", stop_p).get(prefix + "roulette_q", q).get(prefix + "roulette_min_depth", min_depth);
+  r.check(prefix + "roulette_stop_p", stop_p >= 0 && stop_p < 1, "a probability in [0, 1)");
+  r.check(prefix + "roulette_q", q >= 0 && q < 1, "a probability in [0, 1)");
+  r.check(prefix + "roulette_min_depth", min_depth >= 0, "a depth >= 0");
+}
 
 // The roulette weight at `depth` for a path of throughput `beta`: 0 when the path stops,
 // otherwise the factor its estimate is multiplied by (1/(1 − q); 1 for the seed variant).

@@ -82,7 +82,6 @@ struct Whitted {
   const WhittedParams& p;
   Rng& rng;
   RayCounts& counts;
-  bool need_reflect, need_refract;
   FrameStack stack;
 
   // Σ over lights of the unshadowed local term at a hit (n: the normal used for shading).
@@ -189,16 +188,12 @@ struct Whitted {
       case MaterialKind::Phong:
       case MaterialKind::BlinnPhong:
         f.c = m.emission + local(m, hit.p, -ray.d, nf, false);
-        if (need_reflect) recurse(reflect(ray.d, nf), m.specular, weight * m.specular);
+        recurse(reflect(ray.d, nf), m.specular, weight * m.specular);
         return;
       case MaterialKind::Conductor:
-        // emission + reflect · S, or emission + 0 without reflection rays.
-        if (need_reflect) {
-          f.c = m.emission;
-          recurse(reflect(ray.d, nf), m.reflect, weight * m.reflect);
-        } else {
-          f.c = m.emission + Vec3(0.0);
-        }
+        // emission + reflect · S
+        f.c = m.emission;
+        recurse(reflect(ray.d, nf), m.reflect, weight * m.reflect);
         return;
       case MaterialKind::Dielectric: {
         const double eta_i = front ? 1.0 : m.ior, eta_t = front ? m.ior : 1.0;
@@ -226,11 +221,11 @@ struct Whitted {
     if (!mirror) local_m.kind = MaterialKind::Lambertian;
     f.c = m.emission + local(local_m, hit.p, -ray.d, hit.n, true);
     // c += trace(...): an unweighted branch (coefficient 1, exact), only above the cut-off.
-    if ((mirror || glass) && need_reflect) {
+    if (mirror || glass) {
       const double d = decay * 0.8;  // per reflection
       if (d >= 1e-5) add_branch(f, {hit.p, reflect(ray.d, hit.n)}, Vec3(1.0), Vec3(1.0), d, true);
     }
-    if (glass && need_refract) {
+    if (glass) {
       const double d = decay * 0.7;  // per refraction
       const bool front = dot(ray.d, hit.n) < 0.0;
       const Vec3 nf = front ? hit.n : -hit.n;
@@ -249,11 +244,7 @@ std::size_t whitted_stack_bytes(int max_depth) {
 }
 
 Vec3 whitted_radiance(const Scene& scene, const Ray& ray, const WhittedParams& p, Rng& rng, RayCounts& counts) {
-  // Skip what the scene does not need: no specular surface and no dielectric → no
-  // reflection rays; no dielectric → no refraction rays.
-  const SceneFeatures& f = scene.features();
-  const bool all = !p.feature_skips;
-  Whitted w{scene, p, rng, counts, all || f.specular || f.dielectric, all || f.dielectric, {}};
+  Whitted w{scene, p, rng, counts, {}};
   return w.radiance(ray);
 }
 
