@@ -1,8 +1,10 @@
-# Euler (grid smoke) suites: unit = grid pieces, hostile parameters and blow-up detection;
+# Euler (grid smoke) suites: unit = grid pieces, the multigrid transfers against their
+# definition, hostile parameters and blow-up detection;
 # physics = analytic oracles of the Poisson solvers, the projection, advection, the full smoke
 # step and the volume rendering.
 lumiflow_add_test_suite(lumiflow_euler_unit_tests unit
   grid_test.cpp
+  multigrid_transfer_test.cpp
   LINKS lumiflow_euler)
 # Hostile parameters through the drivers' readers, and the volume rendering of a grid.
 lumiflow_add_test_suite(lumiflow_euler_driver_tests unit

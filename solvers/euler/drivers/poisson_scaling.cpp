@@ -19,11 +19,12 @@
 // solve_<n>_<solver>_seconds
 // (a second solve without the per-iteration residual monitor) and setup seconds.
 #include <algorithm>
-#include <chrono>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "core/dispatch_dim.h"
+#include "core/stopwatch.h"
 #include "euler/drivers/euler_solvers.h"
 #include "euler/smoke/smoke_solver.h"
 
@@ -55,8 +56,10 @@ struct ScalingParams {
       r.check("solvers", std::find(names.begin(), names.end(), s) != names.end(), "known Poisson solver names");
     r.check("tolerance", tolerance > 0 && tolerance < 1, "a relative residual in (0, 1)");
     r.finish();
-    if (dim == 2) estimate_memory<2>(r, *std::max_element(sizes.begin(), sizes.end()), "sizes");
-    else estimate_memory<3>(r, *std::max_element(sizes_3d.begin(), sizes_3d.end()), "sizes_3d");
+    dispatch_dim(dim, [&]<int Dim>() {
+      const std::vector<int>& sizes_of_dim = Dim == 2 ? sizes : sizes_3d;
+      estimate_memory<Dim>(r, *std::max_element(sizes_of_dim.begin(), sizes_of_dim.end()), Dim == 2 ? "sizes" : "sizes_3d");
+    });
   }
 
   template <class T>
@@ -88,7 +91,6 @@ struct Summary {
 
 template <int Dim>
 void run_size(const ScalingParams& p, int n, harness::CaseContext& ctx, Summary& sum) {
-  using clock = std::chrono::steady_clock;
   const Scene<Dim> scene = seed_scene<Dim>(IVec<Dim>(n));
   SmokeSolver<Dim> sim(scene, SmokeParams{});
   for (int s = 0; s < p.warmup_steps; ++s) sim.step();
@@ -127,15 +129,16 @@ void run_size(const ScalingParams& p, int n, harness::CaseContext& ctx, Summary&
       sum.max_res[name] = sum.max_res.count(name) ? std::max(sum.max_res[name], st.relative_residual) : st.relative_residual;
     }
     ctx.out.series("residual_" + key, std::move(series));
-    const auto t0 = clock::now();
+    Stopwatch phase;
     auto solver = make_poisson_solver<Dim>(pp);
     solver->setup(A);
-    const auto t1 = clock::now();
+    const double setup_seconds = phase.seconds();
+    phase.restart();
     std::vector<double> x = A.vector();
     solver->solve(A, b, x);
-    const auto t2 = clock::now();
-    ctx.out.timing("setup_" + key + "_seconds", std::chrono::duration<double>(t1 - t0).count());
-    ctx.out.timing("solve_" + key + "_seconds", std::chrono::duration<double>(t2 - t1).count());
+    const double solve_seconds = phase.seconds();
+    ctx.out.timing("setup_" + key + "_seconds", setup_seconds);
+    ctx.out.timing("solve_" + key + "_seconds", solve_seconds);
   }
 }
 
@@ -144,8 +147,7 @@ void run_scaling(const ScalingParams& p, harness::CaseContext& ctx) {
   Summary sum;
   const std::vector<int>& sizes = p.dim == 2 ? p.sizes : p.sizes_3d;
   for (int n : sizes) {
-    if (p.dim == 2) run_size<2>(p, n, ctx, sum);
-    else run_size<3>(p, n, ctx, sum);
+    dispatch_dim(p.dim, [&]<int Dim>() { run_size<Dim>(p, n, ctx, sum); });
     ctx.progress.steps(++done, static_cast<std::int64_t>(sizes.size()));
   }
   for (const auto& [name, v] : sum.max_it) ctx.out.metric("max_iterations_" + name, v);

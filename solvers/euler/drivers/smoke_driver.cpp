@@ -30,12 +30,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "core/dispatch_dim.h"
 #include "core/parallel.h"
+#include "core/stopwatch.h"
 #include "euler/drivers/euler_solvers.h"
 #include "euler/drivers/scene_file.h"
 #include "view/volume_render.h"
@@ -75,14 +76,12 @@ struct SmokeDriverParams {
     if (r.has("camera")) view::read_camera(r.child("camera"), volume.camera);
     smoke.read(r);
     r.finish();
-    if (dim == 2) check_sources<2>(file.reader());
-    else check_sources<3>(file.reader());
+    dispatch_dim(dim, [&]<int Dim>() { check_sources<Dim>(file.reader()); });
     // Each frame once, in order, and the last step always.
     if (std::find(frames.begin(), frames.end(), steps) == frames.end()) frames.push_back(steps);
     std::sort(frames.begin(), frames.end());
     frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
-    if (dim == 2) estimate_memory<2>(file.reader(), r);
-    else estimate_memory<3>(file.reader(), r);
+    dispatch_dim(dim, [&]<int Dim>() { estimate_memory<Dim>(file.reader(), r); });
   }
 
   template <int Dim>
@@ -185,7 +184,7 @@ RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, har
   double sum_it = 0, worst_res = 0, worst_div = 0;
   int max_it = 0;
   std::size_t next_frame = 0;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch run_time;
   for (int s = 1; s <= p.steps; ++s) {
     const StepStats st = solver.step();
     const ProjectionStats& pr = st.projection;
@@ -217,7 +216,7 @@ RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, har
     }
   }
   RunResult<Dim> out;
-  out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.total_seconds = run_time.seconds();
   out.phase_seconds = solver.phase_seconds();
   const MacGrid<Dim>& g = solver.grid();
   out.final_density = g.density.data;
@@ -262,8 +261,7 @@ void run_dim(const SmokeDriverParams& p, harness::CaseContext& ctx) {
 }
 
 void run_smoke(const SmokeDriverParams& p, harness::CaseContext& ctx) {
-  if (p.dim == 2) run_dim<2>(p, ctx);
-  else run_dim<3>(p, ctx);
+  dispatch_dim(p.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 
 }  // namespace

@@ -8,8 +8,8 @@
 //    normal to axis a is (Σ fine links crossing that face)/r_a, r_a ∈ {1, 2} the ratio on
 //    axis a; this is −H²∇² scaled to match the restriction below, and it follows solids
 //    (partially blocked coarse faces get partial weights).
-//  - Prolongation P: cell-centred (bi/tri)linear, 1D weights ¾ (own coarse cell) and ¼ (the
-//    next one towards the fine cell). All weight goes to the own cell when the fine cell has
+//  - Prolongation P (multigrid_transfer.h): cell-centred (bi/tri)linear, 1D weights ¾ (own
+//    coarse cell) and ¼ (the next one towards the fine cell). All weight goes to the own cell when the fine cell has
 //    no link in that direction (domain wall or solid: interpolating across a thin plate would
 //    couple pressures the plate separates; without this the iteration count grows with the
 //    grid on the seed's plate scene). Rows of fine cells and columns of coarse cells without
@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "euler/projection/multigrid_transfer.h"
 #include "euler/projection/poisson_system.h"
 
 namespace lumiflow::euler {
@@ -34,28 +35,12 @@ class Multigrid {
   int levels() const { return static_cast<int>(coarse_.size()) + 1; }
   const PoissonLevel<Dim>& level(int l) const { return l == 0 ? *fine_ : coarse_[static_cast<std::size_t>(l - 1)]; }
 
- public:
-  struct Transfer {  // between level l (fine) and l+1 (coarse)
-    // per axis and fine index: its own coarse cell and the ¼-weight neighbour (= own if none)
-    std::array<std::vector<int>, Dim> own, other;
-    // fine padded cell: bit a set if the ¼ neighbour on axis a exists and is used
-    std::vector<std::uint8_t> allowed;
-    // fine padded cell: 1 if it has an equation and all its ¼ neighbours are used
-    std::vector<std::uint8_t> interior;
-    bool x_halved = false;  // axis 0 coarsened (ratio 2)
-    int planes = 0;  // coarse cells along the last axis
-    std::vector<std::vector<int>> fine_planes;  // per coarse plane (last axis) its fine planes
-  };
+  // The transfer between level l (fine) and l + 1.
+  using Transfer = MultigridTransfer<Dim>;
+  const Transfer& transfer(int l) const { return transfer_[static_cast<std::size_t>(l)]; }
 
  private:
   void smooth(int l, const std::vector<double>& b, std::vector<double>& x, bool forward, int sweeps) const;
-  // coarse_b = R (b − A x) on level l.
-  void restrict_residual(int l, const std::vector<double>& fine_b, const std::vector<double>& fine_x,
-                         std::vector<double>& coarse_b) const;
-  template <class Stencil>
-  void restrict_with(int l, const Stencil& st, const std::vector<double>& fine_b, const std::vector<double>& fine_x,
-                     std::vector<double>& coarse_b) const;
-  void prolong_add(int l, const std::vector<double>& coarse_x, std::vector<double>& fine_x) const;
   void cycle(int l, const std::vector<double>& b, std::vector<double>& x);
 
   const PoissonLevel<Dim>* fine_ = nullptr;

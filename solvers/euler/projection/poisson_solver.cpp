@@ -1,13 +1,57 @@
+// The table of Poisson solvers: one row per solver, from which the `solver` parameter's check,
+// the list of choices in its error message and the construction all come.
 #include "euler/projection/poisson_solver.h"
 
 #include <algorithm>
+#include <array>
 
-#include "euler/projection/solvers_impl.h"
+#include "euler/projection/cg.h"
+#include "euler/projection/jacobi.h"
+#include "euler/projection/mgpcg.h"
+#include "euler/projection/mic_pcg.h"
+#include "euler/projection/seed_jacobi.h"
+#include "euler/projection/sor.h"
 
 namespace lumiflow::euler {
+namespace {
+
+template <template <int> class Solver, int Dim>
+std::unique_ptr<PoissonSolver<Dim>> construct(const PoissonParams& p) {
+  return std::make_unique<Solver<Dim>>(p);
+}
+
+// A row of the table; instantiates the solver for both dimensions.
+template <template <int> class Solver>
+constexpr PoissonSolverEntry entry(std::string_view name, std::string_view description) {
+  return {name, description, &construct<Solver, 2>, &construct<Solver, 3>};
+}
+
+constexpr std::array kPoissonSolvers = {
+    entry<detail::SeedJacobi>("seed_jacobi", "the seed report's Jacobi, eq. (13)-(14), with its own stopping rule"),
+    entry<detail::DampedJacobi>("jacobi", "damped Jacobi, omega = 2/3 unless given"),
+    entry<detail::RedBlackGaussSeidel>("rbgs", "red-black Gauss-Seidel (omega = 1)"),
+    entry<detail::SuccessiveOverRelaxation>("sor", "red-black SOR, omega = 2/(1 + sin(pi/N)) unless given"),
+    entry<detail::PlainCg>("cg", "unpreconditioned conjugate gradients"),
+    entry<detail::MicPcg>("mic_pcg", "CG preconditioned with MIC(0) (Bridson 2015, section 5.3)"),
+    entry<detail::MgPcg>("mgpcg", "CG preconditioned with one geometric multigrid V-cycle (the default)"),
+};
+
+const PoissonSolverEntry* find_entry(std::string_view name) {
+  for (const PoissonSolverEntry& e : kPoissonSolvers)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+}  // namespace
+
+std::span<const PoissonSolverEntry> poisson_solver_table() { return kPoissonSolvers; }
 
 const std::vector<std::string>& poisson_solver_names() {
-  static const std::vector<std::string> names = {"seed_jacobi", "jacobi", "rbgs", "sor", "cg", "mic_pcg", "mgpcg"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const PoissonSolverEntry& e : kPoissonSolvers) v.emplace_back(e.name);
+    return v;
+  }();
   return names;
 }
 
@@ -15,10 +59,9 @@ void PoissonParams::read(ParamReader& r) {
   r.get("solver", solver).get("tolerance", tolerance).get_in("max_iterations", max_iterations, 0, 1000000);
   r.get("omega", omega);
   r.get("smoothing", smoothing);
-  const auto& names = poisson_solver_names();
   std::string list;
-  for (const auto& n : names) list += (list.empty() ? "" : ", ") + ("\"" + n + "\"");
-  r.check("solver", std::find(names.begin(), names.end(), solver) != names.end(), "one of " + list);
+  for (const PoissonSolverEntry& e : kPoissonSolvers) list += (list.empty() ? "\"" : ", \"") + std::string(e.name) + "\"";
+  r.check("solver", find_entry(solver) != nullptr, "one of " + list);
   r.check("tolerance", tolerance > 0 && tolerance < 1, "a relative residual in (0, 1)");
   r.check("omega", omega >= 0 && omega < 2, "a relaxation factor in (0, 2), or 0 for the default");
   r.check("smoothing", smoothing >= 1 && smoothing <= 8, "1 to 8 sweeps");
@@ -26,14 +69,10 @@ void PoissonParams::read(ParamReader& r) {
 
 template <int Dim>
 std::unique_ptr<PoissonSolver<Dim>> make_poisson_solver(const PoissonParams& p) {
-  if (p.solver == "seed_jacobi") return detail::make_seed_jacobi<Dim>(p);
-  if (p.solver == "jacobi") return detail::make_jacobi<Dim>(p);
-  if (p.solver == "rbgs") return detail::make_sor<Dim>(p, true);
-  if (p.solver == "sor") return detail::make_sor<Dim>(p, false);
-  if (p.solver == "cg") return detail::make_cg<Dim>(p);
-  if (p.solver == "mic_pcg") return detail::make_mic_pcg<Dim>(p);
-  if (p.solver == "mgpcg") return detail::make_mgpcg<Dim>(p);
-  throw ParamError("/solver", "unknown Poisson solver \"" + p.solver + "\"");
+  const PoissonSolverEntry* e = find_entry(p.solver);
+  if (!e) throw ParamError("/solver", "unknown Poisson solver \"" + p.solver + "\"");
+  if constexpr (Dim == 2) return e->make_2d(p);
+  else return e->make_3d(p);
 }
 
 template std::unique_ptr<PoissonSolver<2>> make_poisson_solver<2>(const PoissonParams&);

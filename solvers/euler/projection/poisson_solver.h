@@ -28,7 +28,9 @@
 #include <algorithm>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/param_reader.h"
@@ -68,6 +70,21 @@ class PoissonSolver {
                              const PoissonMonitor& monitor = {}) = 0;
 };
 
+// The table of the solvers (poisson_solver.cpp): each row a name, a one-line description and
+// the constructors for 2D and 3D. The parameter check, its list of choices and
+// make_poisson_solver all read it; a new solver is a header and one row.
+template <int Dim>
+using PoissonSolverFactory = std::unique_ptr<PoissonSolver<Dim>> (*)(const PoissonParams&);
+
+struct PoissonSolverEntry {
+  std::string_view name;
+  std::string_view description;
+  PoissonSolverFactory<2> make_2d;
+  PoissonSolverFactory<3> make_3d;
+};
+
+std::span<const PoissonSolverEntry> poisson_solver_table();
+// The names of the table, in its order.
 const std::vector<std::string>& poisson_solver_names();
 
 template <int Dim>

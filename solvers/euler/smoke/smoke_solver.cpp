@@ -1,7 +1,6 @@
 #include "euler/smoke/smoke_solver.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -9,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/blowup.h"
+#include "core/stopwatch.h"
 
 namespace lumiflow::euler {
 
@@ -283,45 +283,67 @@ void SmokeSolver<Dim>::advect_scalars() {
   }
 }
 
+// Small grids step on one thread (SmokeParams::serial_cells): their loops are too short for a
+// fork/join to pay. The bits are the same with any thread count, so this is only speed.
+template <int Dim>
+int SmokeSolver<Dim>::step_threads() const {
+  const long long serial = p_.serial_cells >= 0 ? p_.serial_cells : (Dim == 2 ? 16384 : 0);
+  return grid_.cell_count() <= serial && max_threads() > 1 ? 1 : 0;
+}
+
+// The largest face speed after a phase that changes the velocity: the blow-up check, and the
+// CFL distance by which advect_scalars grows the smoke's box (smoke_box).
+template <int Dim>
+void SmokeSolver<Dim>::measure_max_speed(const char* phase) {
+  last_max_speed_ = grid_.max_speed();
+  check(phase);
+}
+
+// Both scalars: a non-finite temperature would reach the velocity only through the next
+// step's buoyancy, which would then be blamed.
+template <int Dim>
+void SmokeSolver<Dim>::check_scalars_finite() const {
+  const double* rho = grid_.density.data.data();
+  const double* T = grid_.temperature.data.data();
+  const double m = blocked_max(grid_.density.count(), [&](std::ptrdiff_t i) {
+    return std::isfinite(rho[i]) && std::isfinite(T[i]) ? 0.0 : 1.0;
+  }, 0.0);
+  if (m > 0) throw BlowUpError(step_, "advect_scalars", "non-finite smoke density or temperature");
+}
+
 template <int Dim>
 StepStats SmokeSolver<Dim>::step() {
-  using clock = std::chrono::steady_clock;
-  // Small grids step on one thread (SmokeParams::serial_cells): their loops are too short for
-  // a fork/join to pay. The bits are the same with any thread count.
-  const long long serial = p_.serial_cells >= 0 ? p_.serial_cells : (Dim == 2 ? 16384 : 0);
-  std::optional<ThreadScope> one_thread;
-  if (grid_.cell_count() <= serial && max_threads() > 1) one_thread.emplace(1);
+  std::optional<ThreadScope> threads;
+  if (const int n = step_threads()) threads.emplace(n);
   StepStats st;
   st.step = step_;
-  auto timed = [&](int phase, auto&& f) {
-    const auto t0 = clock::now();
-    f();
-    seconds_[static_cast<std::size_t>(phase)] += std::chrono::duration<double>(clock::now() - t0).count();
-  };
-  timed(kSources, [&] { apply_sources(); });
-  timed(kAdvectVelocity, [&] { advect_velocity(); });
-  timed(kBuoyancy, [&] {
+  {  // Sources: T, ρ_smoke and the source faces' velocity (framework-facts §2.4).
+    ScopedTimer t(seconds_[kSources]);
+    apply_sources();
+  }
+  {  // Self-advection u* = u(x − Δt u), semi-Lagrangian (eq. (3), §3.1 "平流").
+    ScopedTimer t(seconds_[kAdvectVelocity]);
+    advect_velocity();
+  }
+  {  // Buoyancy v += Δt (−α ρ_smoke + β (T − T_amb)) (eq. (4)).
+    ScopedTimer t(seconds_[kBuoyancy]);
     add_buoyancy();
-    last_max_speed_ = grid_.max_speed();
-    check("buoyancy");
-  });
-  timed(kWalls, [&] { enforce_walls(); });
-  timed(kProject, [&] {
+    measure_max_speed("buoyancy");
+  }
+  {  // Boundary conditions: no penetration of walls and solids, source faces prescribed.
+    ScopedTimer t(seconds_[kWalls]);
+    enforce_walls();
+  }
+  {  // Projection (Δt/ρ)∇²p = ∇·u, u −= Δt/(ρΔx)∇p (eq. (9)-(16)).
+    ScopedTimer t(seconds_[kProject]);
     st.projection = project();
-    last_max_speed_ = grid_.max_speed();
-    check("project");
-  });
-  timed(kAdvectScalars, [&] {
+    measure_max_speed("project");
+  }
+  {  // Scalar advection of ρ_smoke and T through the projected velocity (§3.1 "平流").
+    ScopedTimer t(seconds_[kAdvectScalars]);
     advect_scalars();
-    // Both scalars: a non-finite temperature would reach the velocity only through the next
-    // step's buoyancy, which would then be blamed.
-    const double* rho = grid_.density.data.data();
-    const double* T = grid_.temperature.data.data();
-    const double m = blocked_max(grid_.density.count(), [&](std::ptrdiff_t i) {
-      return std::isfinite(rho[i]) && std::isfinite(T[i]) ? 0.0 : 1.0;
-    }, 0.0);
-    if (m > 0) throw BlowUpError(step_, "advect_scalars", "non-finite smoke density or temperature");
-  });
+    check_scalars_finite();
+  }
   ++step_;
   return st;
 }

@@ -114,6 +114,10 @@ class SmokeSolver {
 
  private:
   void check(const char* phase) const;
+  // Threads for a step: 1 on grids of at most serial_cells cells, 0 = the caller's setting.
+  int step_threads() const;
+  void measure_max_speed(const char* phase);
+  void check_scalars_finite() const;
   SampleBox<Dim> smoke_box() const;
 
   SmokeParams p_;

@@ -2,27 +2,24 @@
 //   p_new = (b + Σ_{valid neighbours} p) / (number of valid neighbours),  b = −(ρΔx²/Δt)∇·u
 // with at most `max_iterations` (default 50) sweeps, stopping when the largest update
 // |p_new − p| over the fluid cells falls below 1e-6 (the report's "maximum residual").
+#pragma once
 #include <algorithm>
 #include <cmath>
 
-#include "euler/projection/solvers_impl.h"
+#include "euler/projection/poisson_solver_base.h"
 
 namespace lumiflow::euler::detail {
-namespace {
 
 template <int Dim>
-class SeedJacobi final : public PoissonSolver<Dim> {
+class SeedJacobi final : public PoissonSolverBase<Dim> {
  public:
-  explicit SeedJacobi(const PoissonParams& p) : max_it_(iteration_limit(p, 50)) {}
-  std::string name() const override { return "seed_jacobi"; }
-  void setup(const PoissonLevel<Dim>&) override {}
-  PoissonStats solve(const PoissonLevel<Dim>& A, const std::vector<double>& b, std::vector<double>& x,
-                     const PoissonMonitor& monitor) override {
-    constexpr double kUpdateTolerance = 1e-6;  // eq. (14) text: "残差最大不能大于 1e-6"
+  static constexpr double kUpdateTolerance = 1e-6;  // eq. (14) text: "残差最大不能大于 1e-6"
+  explicit SeedJacobi(const PoissonParams& p) : PoissonSolverBase<Dim>(p, 50) {}
+  PoissonStats solve(const PoissonLevel<Dim>& A, const Vector& b, Vector& x, const PoissonMonitor& monitor) override {
     std::vector<double> next = x;
     PoissonStats s;
     const typename PoissonLevel<Dim>::Stencil st(A);
-    for (int k = 0; k < max_it_; ++k) {
+    for (int k = 0; k < this->max_iterations_; ++k) {
       const double* xp = x.data();
       std::vector<double> row_max(static_cast<std::size_t>(A.rows()), 0.0);
       A.for_rows([&](std::ptrdiff_t r, std::ptrdiff_t base) {
@@ -46,17 +43,6 @@ class SeedJacobi final : public PoissonSolver<Dim> {
     return s;
   }
 
- private:
-  int max_it_;
 };
-
-}  // namespace
-
-template <int Dim>
-std::unique_ptr<PoissonSolver<Dim>> make_seed_jacobi(const PoissonParams& p) {
-  return std::make_unique<SeedJacobi<Dim>>(p);
-}
-template std::unique_ptr<PoissonSolver<2>> make_seed_jacobi<2>(const PoissonParams&);
-template std::unique_ptr<PoissonSolver<3>> make_seed_jacobi<3>(const PoissonParams&);
 
 }  // namespace lumiflow::euler::detail

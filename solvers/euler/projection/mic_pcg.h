@@ -3,20 +3,19 @@
 //   E_c = 1/√e_c, with e_c replaced by A_cc when e_c < σ A_cc,  τ = 0.97, σ = 0.25.
 // The triangular solves run in lexicographic order and are sequential (they are the reason
 // MIC(0) does not speed up with threads); the result does not depend on the thread count.
+#pragma once
 #include <cmath>
 
 #include "euler/projection/pcg.h"
-#include "euler/projection/solvers_impl.h"
+#include "euler/projection/poisson_solver_base.h"
 
 namespace lumiflow::euler::detail {
-namespace {
 
 template <int Dim>
-class MicPcg final : public PoissonSolver<Dim> {
+class MicPcg final : public PoissonSolverBase<Dim> {
  public:
   static constexpr double kTau = 0.97, kSigma = 0.25;
-  explicit MicPcg(const PoissonParams& p) : tol_(p.tolerance), max_it_(iteration_limit(p, 2000)) {}
-  std::string name() const override { return "mic_pcg"; }
+  explicit MicPcg(const PoissonParams& p) : PoissonSolverBase<Dim>(p, 2000) {}
 
   void setup(const PoissonLevel<Dim>& A) override {
     precon_.assign(static_cast<std::size_t>(A.size), 0.0);
@@ -41,8 +40,7 @@ class MicPcg final : public PoissonSolver<Dim> {
     ready_ = &A;
   }
 
-  PoissonStats solve(const PoissonLevel<Dim>& A, const std::vector<double>& b, std::vector<double>& x,
-                     const PoissonMonitor& monitor) override {
+  PoissonStats solve(const PoissonLevel<Dim>& A, const Vector& b, Vector& x, const PoissonMonitor& monitor) override {
     if (ready_ != &A || precon_.size() != static_cast<std::size_t>(A.size)) setup(A);
     q_.assign(static_cast<std::size_t>(A.size), 0.0);
     auto apply = [&](const std::vector<double>& r, std::vector<double>& z) {
@@ -67,24 +65,13 @@ class MicPcg final : public PoissonSolver<Dim> {
         }
       }
     };
-    return pcg(A, b, x, tol_, max_it_, work_, apply, monitor);
+    return pcg(A, b, x, this->tolerance_, this->max_iterations_, work_, apply, monitor);
   }
 
  private:
-  double tol_;
-  int max_it_;
   std::vector<double> precon_, q_;
   const PoissonLevel<Dim>* ready_ = nullptr;
   PcgWork work_;
 };
-
-}  // namespace
-
-template <int Dim>
-std::unique_ptr<PoissonSolver<Dim>> make_mic_pcg(const PoissonParams& p) {
-  return std::make_unique<MicPcg<Dim>>(p);
-}
-template std::unique_ptr<PoissonSolver<2>> make_mic_pcg<2>(const PoissonParams&);
-template std::unique_ptr<PoissonSolver<3>> make_mic_pcg<3>(const PoissonParams&);
 
 }  // namespace lumiflow::euler::detail

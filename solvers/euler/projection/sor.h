@@ -4,40 +4,38 @@
 // colour are independent, so results do not depend on the thread count. The residual is
 // checked every 10 iterations (every iteration when a monitor is attached), so the reported
 // count is a multiple of 10.
+#pragma once
 #include <cmath>
 #include <numbers>
 
-#include "euler/projection/solvers_impl.h"
+#include "euler/projection/poisson_solver_base.h"
 
 namespace lumiflow::euler::detail {
-namespace {
 
-template <int Dim>
-class RedBlackSor final : public PoissonSolver<Dim> {
+// kGaussSeidel: ω = 1 (rbgs) instead of the over-relaxed ω (sor).
+template <int Dim, bool kGaussSeidel>
+class RedBlackSor final : public PoissonSolverBase<Dim> {
  public:
-  RedBlackSor(const PoissonParams& p, bool gauss_seidel)
-      : gs_(gauss_seidel), tol_(p.tolerance), max_it_(iteration_limit(p, 20000)), omega_param_(p.omega) {}
-  std::string name() const override { return gs_ ? "rbgs" : "sor"; }
+  explicit RedBlackSor(const PoissonParams& p) : PoissonSolverBase<Dim>(p, 20000), omega_param_(p.omega) {}
   void setup(const PoissonLevel<Dim>& A) override {
     int nmax = 1;
     for (int a = 0; a < Dim; ++a) nmax = std::max(nmax, A.n[a]);
-    omega_ = gs_ ? 1.0 : (omega_param_ > 0 ? omega_param_ : 2.0 / (1.0 + std::sin(std::numbers::pi / nmax)));
+    omega_ = kGaussSeidel ? 1.0 : (omega_param_ > 0 ? omega_param_ : 2.0 / (1.0 + std::sin(std::numbers::pi / nmax)));
   }
-  PoissonStats solve(const PoissonLevel<Dim>& A, const std::vector<double>& b, std::vector<double>& x,
-                     const PoissonMonitor& monitor) override {
+  PoissonStats solve(const PoissonLevel<Dim>& A, const Vector& b, Vector& x, const PoissonMonitor& monitor) override {
     if (omega_ == 0) setup(A);
     PoissonStats s;
     const double nb = norm2(b);
     if (solved_zero_rhs(nb, x, s)) return s;
     const int check = monitor ? 1 : 10;
-    if (relative_residual(A, b, x) <= tol_) { s.converged = true; }
-    while (!s.converged && s.iterations < max_it_) {
+    if (relative_residual(A, b, x) <= this->tolerance_) { s.converged = true; }
+    while (!s.converged && s.iterations < this->max_iterations_) {
       A.gauss_seidel_sweep(b, x, 0, omega_);
       ++s.iterations;
-      if (s.iterations % check == 0 || s.iterations == max_it_) {
+      if (s.iterations % check == 0 || s.iterations == this->max_iterations_) {
         const double rel = relative_residual(A, b, x);
         if (monitor) monitor(s.iterations, rel);
-        s.converged = rel <= tol_;
+        s.converged = rel <= this->tolerance_;
       }
     }
     s.relative_residual = relative_residual(A, b, x);
@@ -45,20 +43,13 @@ class RedBlackSor final : public PoissonSolver<Dim> {
   }
 
  private:
-  bool gs_;
-  double tol_;
-  int max_it_;
   double omega_param_;
   double omega_ = 0.0;
 };
 
-}  // namespace
-
 template <int Dim>
-std::unique_ptr<PoissonSolver<Dim>> make_sor(const PoissonParams& p, bool gauss_seidel) {
-  return std::make_unique<RedBlackSor<Dim>>(p, gauss_seidel);
-}
-template std::unique_ptr<PoissonSolver<2>> make_sor<2>(const PoissonParams&, bool);
-template std::unique_ptr<PoissonSolver<3>> make_sor<3>(const PoissonParams&, bool);
+using RedBlackGaussSeidel = RedBlackSor<Dim, true>;
+template <int Dim>
+using SuccessiveOverRelaxation = RedBlackSor<Dim, false>;
 
 }  // namespace lumiflow::euler::detail
