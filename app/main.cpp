@@ -11,7 +11,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -149,14 +152,30 @@ int cmd_golden(const std::string& action, const std::vector<std::string>& spec_a
   return failures ? 1 : 0;
 }
 
-// --threads 0: the cores that no other process keeps busy (see harness/free_cores.h).
-int default_threads() {
+// The thread count of a run. --threads 0: the cores that no other process keeps busy (see
+// harness/free_cores.h). An explicit count larger than that makes OpenMP's spinning threads
+// compete with the busy process for its core: measured on a 256² plume with a busy loop in
+// another session on one of two cores, two spinning threads took 137-219 s where one took
+// 2.2 s, and two passively waiting threads 2.9 s. OpenMP reads its wait policy when it is
+// loaded, so the program runs itself again with OMP_WAIT_POLICY=passive (unless the user set a
+// policy). Returns the count to use.
+int thread_count(int requested, char** argv) {
   const CoreUse use = sample_core_use();
-  if (use.busy > 0)
-    std::cerr << fmt::format("note: {} of {} cores are busy with other processes; running on {} thread(s) "
-                             "(--threads N overrides)\n",
-                             use.busy, use.allowed, use.free());
-  return use.free();
+  if (requested == 0) {
+    if (use.busy > 0)
+      std::cerr << fmt::format("note: {} of {} cores are busy with other processes; running on {} thread(s) "
+                               "(--threads N overrides)\n",
+                               use.busy, use.allowed, use.free());
+    return use.free();
+  }
+  if (requested > use.free() && std::getenv("OMP_WAIT_POLICY") == nullptr) {
+    std::cerr << fmt::format("note: {} thread(s) asked for, but only {} of {} cores are free: waiting threads "
+                             "sleep instead of spinning (OMP_WAIT_POLICY=passive)\n",
+                             requested, use.free(), use.allowed);
+    ::setenv("OMP_WAIT_POLICY", "passive", 1);
+    ::execv("/proc/self/exe", argv);  // only returns when it fails; then run as we are
+  }
+  return requested;
 }
 
 // Every case directory of a run store: complete (its files match DONE), tampered, or
@@ -269,7 +288,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (max_memory_gb > 0) options.limits.max_memory_bytes = max_memory_gb * 1e9;
-    if ((run->parsed() || golden->parsed()) && options.threads == 0) options.threads = default_threads();
+    if (run->parsed() || golden->parsed()) options.threads = thread_count(options.threads, argv);
     const SolverRegistry registry = make_registry();
     if (run->parsed()) {
       const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry, options.limits);

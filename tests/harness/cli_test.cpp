@@ -1,6 +1,9 @@
 // End-to-end checks of the `lumiflow` command line: exit codes and messages.
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -164,6 +167,34 @@ TEST(Cli, VerifyFindsATamperedCase) {
   r = lumiflow_cli("verify" + out);
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("TAMPERED"), std::string::npos) << r.output;
+}
+
+
+TEST(Cli, ABusyCoreLowersTheDefaultThreadsAndMakesExtraThreadsWaitPassively) {
+  if (sysconf(_SC_NPROCESSORS_ONLN) != 2) GTEST_SKIP() << "written for a two-core machine";
+  const fs::path d = scratch("busy");
+  // Another session's busy loop on CPU 1, as another user's process would be.
+  const pid_t spinner = fork();
+  ASSERT_GE(spinner, 0);
+  if (spinner == 0) {
+    setsid();
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(1, &one);
+    sched_setaffinity(0, sizeof one, &one);
+    for (volatile unsigned long i = 0;; ++i) {
+    }
+  }
+  usleep(200000);
+  const std::string out = " --out " + (d / "results").string() + " --force --quiet";
+  const Result automatic = lumiflow_cli("run " + kFresnel.string() + out);
+  const Result forced = lumiflow_cli("run " + kFresnel.string() + out + " --threads 2");
+  kill(spinner, SIGKILL);
+  waitpid(spinner, nullptr, 0);
+  EXPECT_EQ(automatic.status, 0) << automatic.output;
+  EXPECT_NE(automatic.output.find("running on 1 thread(s)"), std::string::npos) << automatic.output;
+  EXPECT_EQ(forced.status, 0) << forced.output;
+  EXPECT_NE(forced.output.find("OMP_WAIT_POLICY=passive"), std::string::npos) << forced.output;
 }
 
 }  // namespace
