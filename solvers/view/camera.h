@@ -1,4 +1,4 @@
-// NRenderer's pinhole camera (framework-facts §1.3):
+// NRenderer's pinhole camera (docs/seed.md#nrenderer-camera):
 //   vfov clamped to [20°, 160°]; halfH = tan(vfov/2), halfW = aspect·halfH;
 //   w = normalize(pos − lookAt), u = normalize(up × w), v = w × u;
 //   lowerLeft = pos − halfW·u − halfH·v − w; H = 2 halfW u; V = 2 halfH v

@@ -9,7 +9,7 @@
 
 namespace lumiflow::euler::test {
 
-// The framework's plate, scaled: row ny/2, cells nx/4 .. 3nx/4-1 (framework-facts §2.4).
+// The framework's plate, scaled: row ny/2, cells nx/4 .. 3nx/4-1 (docs/seed.md#fluid-mac-grid).
 inline void add_plate(MacGrid<2>& g) {
   const int j = g.n[1] / 2;
   for (int i = g.n[0] / 4; i < 3 * g.n[0] / 4; ++i) g.solid[static_cast<std::size_t>(g.cell_index({i, j}))] = 1;

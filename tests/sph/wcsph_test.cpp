@@ -119,7 +119,7 @@ TEST(Wcsph, RestitutionOfASingleParticle) {
   }
 }
 
-// Framework variant (framework-facts §2.3): within h of a wall the normal velocity points
+// Framework variant (docs/seed.md#fluid-reference-sph): within h of a wall the normal velocity points
 // inward and the whole velocity is scaled by 0.7; the position stays in [lo+h+eps, hi−h−eps].
 TEST(Wcsph, FrameworkWallVariant) {
   WcsphParams p;

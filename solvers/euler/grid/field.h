@@ -3,7 +3,7 @@
 // Cell-centred fields (density, temperature, pressure) have offset 0.5 on every axis; the
 // MAC face field of axis a has offset 0 on axis a and 0.5 on the others (seed report §3.1:
 // U on left faces, V on bottom faces, W on bottom-in-z faces). Storage is row-major with
-// axis 0 fastest (i + j*nx + k*nx*ny), as the framework's 2D grids (framework-facts §2.4);
+// axis 0 fastest (i + j*nx + k*nx*ny), as the framework's 2D grids (docs/seed.md#fluid-mac-grid);
 // the framework's 3D "j slowest" order is a storage detail that does not change results.
 #pragma once
 #include <cstddef>

@@ -1,5 +1,5 @@
 // Sampling a Field at a world position: (bi/tri)linear, and the framework's tensor-product
-// monotone cubic Hermite (framework-facts §2.4, CubicGridData::interpolate).
+// monotone cubic Hermite (docs/seed.md#fluid-mac-grid, CubicGridData::interpolate).
 //
 // Out-of-range positions are clamped to the sample lattice (constant extrapolation), which
 // is what the framework's index clamping does on the tangential axes.

@@ -1,4 +1,4 @@
-// The dimension-generic MAC grid (seed report §3.1, framework-facts §2.4).
+// The dimension-generic MAC grid (seed report §3.1, docs/seed.md#fluid-mac-grid).
 //
 //   vel[a]      face velocities of axis a, at (c + ½ - ½e_a)·h: U on the left (x) faces, V on the
 //               bottom (y) faces, W on the bottom-in-z faces (z is up in 3D, y is up in 2D)

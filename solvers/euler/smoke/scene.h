@@ -9,7 +9,7 @@
 //   cell_size  Δx (1e-6 to 1e6 length units; the framework's 0.5)
 //   sources    cells whose density (0 to 1e6) and temperature (|T| ≤ 1e6) are set every step,
 //              and whose low faces on every axis get the velocity (|u| ≤ 1e6 per component;
-//              framework-facts §2.4 updateSources)
+//              docs/seed.md#fluid-sources-solids)
 //   solids     boxes of solid cells, inclusive bounds
 // At most kMaxSceneBoxes sources and as many solids. The limits keep every derived quantity
 // finite (h^Dim, u² h^Dim, the Boussinesq force) and the cell indices within int.
@@ -101,7 +101,7 @@ struct Scene {
   }
 };
 
-// The framework's scene for any size (framework-facts §2.1, §2.4): 2D source at (nx/3, 0)
+// The framework's scene for any size (docs/seed.md#fluid-defaults, #fluid-sources-solids): 2D source at (nx/3, 0)
 // with velocity (0, 1) and the plate row ny/2, i ∈ [nx/4, 3nx/4); 3D source at (nx/2, ny/2, 0)
 // with velocity (0, 0, 1) and the 5×5×5 cube around the centre.
 template <int Dim>

@@ -113,7 +113,7 @@ void SmokeSolver<Dim>::check(const char* phase) const {
                           : std::string("non-finite velocity"));
 }
 
-// Phase 1 (framework-facts §2.4 updateSources): T, ρ_smoke and the low-face velocities of
+// Phase 1 (docs/seed.md#fluid-sources-solids): T, ρ_smoke and the low-face velocities of
 // every source cell.
 template <int Dim>
 void SmokeSolver<Dim>::apply_sources() {
@@ -317,7 +317,7 @@ StepStats SmokeSolver<Dim>::step() {
   if (const int n = step_threads()) threads.emplace(n);
   StepStats st;
   st.step = step_;
-  {  // Sources: T, ρ_smoke and the source faces' velocity (framework-facts §2.4).
+  {  // Sources: T, ρ_smoke and the source faces' velocity (docs/seed.md#fluid-sources-solids).
     ScopedTimer t(seconds_[kSources]);
     apply_sources();
   }

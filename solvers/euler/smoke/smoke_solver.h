@@ -1,6 +1,6 @@
 // Grid smoke solver (seed report §3.1-3.2; Stam 1999, Fedkiw et al. 2001). One step is the
 // fixed sequence of named phases, in the order of the framework's reference solver
-// (framework-facts §2.4):
+// (docs/seed.md#fluid-reference-euler):
 //
 //   1. apply_sources     density, temperature and face velocity of the source cells (§2.4)
 //   2. advect_velocity   u* = u(x − Δt u), semi-Lagrangian (eq. (3) advection term, §3.1 "平流")

@@ -9,7 +9,7 @@
 
 namespace lumiflow::render {
 
-// Ray cast, NRenderer semantics (framework-facts §1.4): first point light only, hard
+// Ray cast, NRenderer semantics (docs/seed.md#nrenderer-ray-cast): first point light only, hard
 // shadows, tMin 0.01, no fall-off/ambient/1/π. (Clamp + sqrt gamma are the display's.)
 Vec3 ray_cast_radiance(const Scene& scene, const Ray& ray, RayCounts& counts);
 

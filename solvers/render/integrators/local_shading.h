@@ -1,7 +1,7 @@
 // Local (direct, point-light) shading terms of the ray cast and Whitted integrators.
 //   Lambertian   k_d (N·L)
 //   Phong        NRenderer: k_d (N·L) + k_s |(V·r)^p| with r = L − 2(L·N)N (its reflect(n, L),
-//                i.e. −R); for even p this is k_s (V·R)^p  (framework-facts §1.4)
+//                i.e. −R); for even p this is k_s (V·R)^p  (docs/seed.md#nrenderer-ray-cast)
 //                exact:     k_d (N·L) + k_s max(0, V·R)^p
 //   Blinn-Phong  k_d (N·L) + k_s max(0, N·H)^p, H = normalize(L + V)
 // No 1/π, no 1/r² fall-off: NRenderer's point-light model, kept by the seed's Whitted.

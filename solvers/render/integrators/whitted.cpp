@@ -5,7 +5,7 @@
 //         dielectrics F·S + (1 − F)·tint·T with F the exact unpolarised Fresnel reflectance
 //         (optics/fresnel.h), total internal reflection when Snell has no solution (then
 //         F = 1), Beer–Lambert absorption exp(−σ_a t) on segments inside the medium.
-// seed:   framework-facts §1.7 — first point light only; local + S (Phong) and
+// seed:   docs/seed.md#student-whitted — first point light only; local + S (Phong) and
 //         local + S + T (dielectric, IOR fixed at 1.5, T = 0 under TIR), unweighted; a
 //         "decay" 0.8 per reflection / 0.7 per refraction used only to stop below 1e-5;
 //         conductors are Lambertian (the seed picks the class by property presence).

@@ -13,7 +13,7 @@
 // Errors are SceneError "<file>: <JSON pointer>: <what>" (missing material, degenerate
 // triangle, NaN, IOR ≤ 0, zero radius, ...).
 //
-// .scn: NRenderer's line format (framework-facts §1.1). Numbers are read as NRenderer reads
+// .scn: NRenderer's line format (docs/seed.md#nrenderer-scn). Numbers are read as NRenderer reads
 // them (single precision, correctly rounded), so "0.05, 0.05" yields (0.05, 0) — the comma
 // quirk — unless `nrenderer_comma_quirk` is false (then commas separate numbers). Either
 // way each affected line is reported in Scene::warnings. Unlike NRenderer, a malformed number

@@ -1,4 +1,4 @@
-// NRenderer .scn importer (framework-facts §1.1): Begin Material/Model/Light … End blocks,
+// NRenderer .scn importer (docs/seed.md#nrenderer-scn): Begin Material/Model/Light … End blocks,
 // one record per line; Scale is parsed and ignored and lights are not translated, as in
 // NRenderer.
 //

@@ -3,7 +3,7 @@
 //
 //   clamp      seed §三(三)7: a particle past a wall is put back at the wall + eps, and its
 //              normal velocity becomes −restitution × itself (seed: 0; §三(六): −0.7).
-//   framework  framework-facts §2.3: within h of a wall the normal velocity is turned inward
+//   framework  docs/seed.md#fluid-reference-sph: within h of a wall the normal velocity is turned inward
 //              and the whole velocity scaled by `attenuation`; the position is clamped to
 //              [lo + h + eps, hi − h − eps].
 //   particles  the wall particles (akinci2012.h) act through the density and pressure passes;

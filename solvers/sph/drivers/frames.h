@@ -1,7 +1,7 @@
 // Particle frames: an orthographic view of the particles (2D: the plane; 3D: the side view
 // along the second horizontal axis, far particles drawn first), each particle a disc
 // coloured by the framework's ramp of density/5000 (DrawParticles2d.frag,
-// framework-facts §2.4): x < 1/3 → (0, 3x, 1), x < 2/3 → (3x−1, 1, 2−3x), else (1, 3−3x, 0).
+// docs/seed.md#fluid-display): x < 1/3 → (0, 3x, 1), x < 2/3 → (3x−1, 1, 2−3x), else (1, 3−3x, 0).
 #pragma once
 #include <algorithm>
 #include <cmath>

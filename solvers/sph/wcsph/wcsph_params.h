@@ -1,5 +1,5 @@
 // Parameters of the weakly compressible SPH solver (WCSPH, Becker & Teschner 2007) and its
-// scene, with defaults = the seed's 2D block (framework-facts §2.1–2.2). SI units; lengths
+// scene, with defaults = the seed's 2D block (docs/seed.md#fluid-defaults, #fluid-derived). SI units; lengths
 // in m, the mass unit is kg per m^Dim (2D masses are per metre of depth).
 //
 // Scene
@@ -37,7 +37,7 @@
 //                           damped by the viscosity term (rate ν k²)
 // Walls
 //   walls          "clamp"  seed: position clamped to the box, normal velocity × −restitution |
-//                  "framework": framework-facts §2.3 | "particles": Akinci et al. 2012, with the
+//                  "framework": docs/seed.md#fluid-reference-sph | "particles": Akinci et al. 2012, with the
 //                  clamp (restitution 0) as a guard (boundary/box_walls.h)
 //   restitution    0        seed clamp: 0 (v_n = 0) or 0.7 (v_n → −0.7 v_n)
 //   attenuation    0.7      framework: velocity attenuation; wall_eps 1e-5 m
