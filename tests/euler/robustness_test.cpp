@@ -2,6 +2,8 @@
 // ParamError naming the key (and the scene file that holds it), or the run stops with a
 // BlowUpError naming the step and the right phase; memory bombs are refused by their estimate.
 #include <gtest/gtest.h>
+
+#include "support/param_errors.h"
 #include <unistd.h>
 
 #include <cmath>
@@ -41,43 +43,20 @@ std::string plume_scene(const std::string& size = "[20, 20]", const std::string&
   return R"({"dim": 2, "size": )" + size + R"(, "cell_size": 0.5, "sources": [)" + source + "]}";
 }
 
-// Validates `params` as the harness does (a reader rooted at /params).
-MemoryEstimate validate(const harness::SolverInfo& solver, const Json& params) {
-  ParamReader r(params, "/params");
-  solver.validate(r);
-  return r.memory_estimate();
-}
-
-ParamError error_of(const harness::SolverInfo& solver, const Json& params) {
-  try {
-    validate(solver, params);
-  } catch (const ParamError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for " << params.dump();
-  return ParamError("", "");
-}
-
-void expect_error(const harness::SolverInfo& solver, const Json& params, const std::string& pointer,
-                  const std::string& words) {
-  const ParamError e = error_of(solver, params);
-  EXPECT_EQ(e.pointer(), pointer) << e.what();
-  EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-}
 
 // 1. Counts: steps (2^32 + 1 wrapped before the core's range check; 2e9 steps of series rows
 // were accepted), iterations, warm-up steps.
 TEST(EulerRobustness, CountsAreLimited) {
   SceneDir d;
   const std::string sc = d.write("plume.json", plume_scene());
-  expect_error(smoke_solver_info(), {{"scene", sc}, {"steps", 4294967297LL}}, "/params/steps", "expected an integer in");
-  expect_error(smoke_solver_info(), {{"scene", sc}, {"steps", 2000000000}}, "/params/steps", "[1, 100000000]");
-  expect_error(smoke_solver_info(), {{"scene", sc}, {"projection", {{"max_iterations", 2000000000}}}},
+  testing::expect_param_error(smoke_solver_info(), {{"scene", sc}, {"steps", 4294967297LL}}, "/params/steps", "expected an integer in");
+  testing::expect_param_error(smoke_solver_info(), {{"scene", sc}, {"steps", 2000000000}}, "/params/steps", "[1, 100000000]");
+  testing::expect_param_error(smoke_solver_info(), {{"scene", sc}, {"projection", {{"max_iterations", 2000000000}}}},
                "/params/projection/max_iterations", "1000000");
-  expect_error(smoke_solver_info(), {{"scene", sc}, {"thread_counts", Json::array({1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1})}},
+  testing::expect_param_error(smoke_solver_info(), {{"scene", sc}, {"thread_counts", Json::array({1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1})}},
                "/params/thread_counts", "at most 16");
-  expect_error(poisson_scaling_solver_info(), {{"warmup_steps", 1000000000}}, "/params/warmup_steps", "[1, 100000]");
-  expect_error(poisson_scaling_solver_info(), {{"max_iterations", 2000000000}}, "/params/max_iterations", "[1, 1000000]");
+  testing::expect_param_error(poisson_scaling_solver_info(), {{"warmup_steps", 1000000000}}, "/params/warmup_steps", "[1, 100000]");
+  testing::expect_param_error(poisson_scaling_solver_info(), {{"max_iterations", 2000000000}}, "/params/max_iterations", "[1, 1000000]");
 }
 
 // 2. Non-physical inputs: refused by their limits, and within them a runaway or a non-finite
@@ -85,17 +64,17 @@ TEST(EulerRobustness, CountsAreLimited) {
 TEST(EulerRobustness, NonPhysicalInputsAreRefusedOrDetected) {
   SceneDir d;
   const std::string sc = d.write("plume.json", plume_scene());
-  expect_error(smoke_solver_info(), {{"scene", sc}, {"beta", 1e300}}, "/params/beta", "at most 1e6");
-  expect_error(smoke_solver_info(), {{"scene", sc}, {"alpha", -1e300}}, "/params/alpha", "at most 1e6");
-  expect_error(smoke_solver_info(), {{"scene", sc}, {"max_speed", 1e300}}, "/params/max_speed", "at most 1e8");
-  expect_error(smoke_solver_info(), {{"scene", sc}, {"dt", 1e300}}, "/params/dt", "at most 1e3");
+  testing::expect_param_error(smoke_solver_info(), {{"scene", sc}, {"beta", 1e300}}, "/params/beta", "at most 1e6");
+  testing::expect_param_error(smoke_solver_info(), {{"scene", sc}, {"alpha", -1e300}}, "/params/alpha", "at most 1e6");
+  testing::expect_param_error(smoke_solver_info(), {{"scene", sc}, {"max_speed", 1e300}}, "/params/max_speed", "at most 1e8");
+  testing::expect_param_error(smoke_solver_info(), {{"scene", sc}, {"dt", 1e300}}, "/params/dt", "at most 1e3");
   const std::string huge_cells = d.write("huge_cells.json", R"({"dim": 2, "size": [20, 20], "cell_size": 1e300})");
-  EXPECT_EQ(error_of(smoke_solver_info(), {{"scene", huge_cells}}).pointer(), "/cell_size");
+  EXPECT_EQ(testing::param_error_of(smoke_solver_info(), {{"scene", huge_cells}}).pointer(), "/cell_size");
   const std::string hot = d.write("hot.json", plume_scene("[20, 20]", R"({"cell": [5, 0], "temperature": 1e300})"));
-  EXPECT_EQ(error_of(smoke_solver_info(), {{"scene", hot}}).pointer(), "/sources/0/temperature");
+  EXPECT_EQ(testing::param_error_of(smoke_solver_info(), {{"scene", hot}}).pointer(), "/sources/0/temperature");
   // A source faster than max_speed is the scene's error, not a blow-up in the buoyancy.
   const std::string fast = d.write("fast.json", plume_scene("[20, 20]", R"({"cell": [5, 0], "velocity": [0, 5e4]})"));
-  const ParamError e = error_of(smoke_solver_info(), {{"scene", fast}});
+  const ParamError e = testing::param_error_of(smoke_solver_info(), {{"scene", fast}});
   EXPECT_EQ(e.pointer(), "/sources/0/velocity") << e.what();
   EXPECT_EQ(e.file(), std::filesystem::path(fast)) << e.what();
 
@@ -133,23 +112,23 @@ TEST(EulerRobustness, NonPhysicalInputsAreRefusedOrDetected) {
 TEST(EulerRobustness, MemoryIsEstimated) {
   SceneDir d;
   const std::string line = d.write("line.json", plume_scene("[200000000, 1]", R"({"cell": [0, 0]})"));
-  expect_error(smoke_solver_info(), {{"scene", line}}, "/size", "at most 65536 cells per axis");
+  testing::expect_param_error(smoke_solver_info(), {{"scene", line}}, "/size", "at most 65536 cells per axis");
   const std::string big = d.write("big.json", plume_scene("[40000, 40000]"));
-  const MemoryEstimate m = validate(smoke_solver_info(), {{"scene", big}, {"steps", 1}});
+  const MemoryEstimate m = testing::validate_params(smoke_solver_info(), {{"scene", big}, {"steps", 1}});
   EXPECT_GT(m.total(), 100e9);
   ASSERT_NE(m.largest(), nullptr);
   EXPECT_EQ(m.largest()->pointer, "/size");
-  const MemoryEstimate cube = validate(smoke_solver_info(), {{"scene", (kScenes / "cube3d_64.json").string()},
+  const MemoryEstimate cube = testing::validate_params(smoke_solver_info(), {{"scene", (kScenes / "cube3d_64.json").string()},
                                                              {"steps", 3}, {"volume_render", false}});
   EXPECT_GT(cube.total(), 40e6);
   EXPECT_LT(cube.total(), 150e6);
   const std::string sc = d.write("plume.json", plume_scene("[100, 100]"));
   Json frames = Json::array();
   for (int f = 1; f <= 10000; ++f) frames.push_back(f);
-  const double few = validate(smoke_solver_info(), {{"scene", sc}, {"steps", 10000}}).total();
-  const double lots = validate(smoke_solver_info(), {{"scene", sc}, {"steps", 10000}, {"frames", frames}}).total();
+  const double few = testing::validate_params(smoke_solver_info(), {{"scene", sc}, {"steps", 10000}}).total();
+  const double lots = testing::validate_params(smoke_solver_info(), {{"scene", sc}, {"steps", 10000}, {"frames", frames}}).total();
   EXPECT_GT(lots - few, 9999 * 100.0 * 100 * 12 * 0.99);  // an RGB float image per frame
-  const MemoryEstimate scaling = validate(poisson_scaling_solver_info(), {{"dim", 3}, {"sizes_3d", {256}}});
+  const MemoryEstimate scaling = testing::validate_params(poisson_scaling_solver_info(), {{"dim", 3}, {"sizes_3d", {256}}});
   EXPECT_GT(scaling.total(), 1e9);
   EXPECT_EQ(scaling.largest()->pointer, "/params/sizes_3d");
 }
@@ -159,18 +138,18 @@ TEST(EulerRobustness, MemoryIsEstimated) {
 TEST(EulerRobustness, SceneFileErrorsNameTheFile) {
   SceneDir d;
   const std::string zero = d.write("zero.json", R"({"dim": 2, "size": [0, 10]})");
-  const ParamError e = error_of(smoke_solver_info(), {{"scene", zero}});
+  const ParamError e = testing::param_error_of(smoke_solver_info(), {{"scene", zero}});
   EXPECT_EQ(e.pointer(), "/size") << e.what();
   EXPECT_EQ(e.file(), std::filesystem::path(zero)) << e.what();
   const std::string typo = d.write("typo.json", R"({"dim": 2, "size": [10, 10], "colour": 1})");
-  EXPECT_EQ(error_of(smoke_solver_info(), {{"scene", typo}}).pointer(), "/colour");
+  EXPECT_EQ(testing::param_error_of(smoke_solver_info(), {{"scene", typo}}).pointer(), "/colour");
   const std::string broken = d.write("broken.json", "{\"dim\": 2,\n\"size\": [10, }");
-  const ParamError s = error_of(smoke_solver_info(), {{"scene", broken}});
+  const ParamError s = testing::param_error_of(smoke_solver_info(), {{"scene", broken}});
   EXPECT_EQ(s.file(), std::filesystem::path(broken)) << s.what();
   EXPECT_NE(s.message().find("line 2"), std::string::npos) << s.what();
   const std::string inside = d.write("inside.json", R"({"dim": 2, "size": [10, 10], "sources": [{"cell": [3, 3]}],
                                                         "solids": [{"lo": [2, 2], "hi": [4, 4]}]})");
-  EXPECT_EQ(error_of(smoke_solver_info(), {{"scene", inside}}).pointer(), "/sources/0/cell");
+  EXPECT_EQ(testing::param_error_of(smoke_solver_info(), {{"scene", inside}}).pointer(), "/sources/0/cell");
   // The scene is the case's dependency (its content is part of the case id).
   const Json ok{{"scene", (kScenes / "plate2d.json").string()}};
   ParamReader r(ok, "/params");
@@ -198,9 +177,9 @@ TEST(EulerRobustness, DegenerateInputs) {
   const harness::CaseOutputs out = run_case({{"scene", sc}, {"steps", 3}, {"frames", {2, 2}}}, d.path());
   EXPECT_EQ(out.images().count("density_2"), 1u);
   EXPECT_EQ(out.images().count("density_3"), 1u);
-  expect_error(poisson_scaling_solver_info(), {{"sizes", Json::array()}}, "/params/sizes", "non-empty list");
-  expect_error(poisson_scaling_solver_info(), {{"sizes", {32, 32}}}, "/params/sizes", "distinct");
-  expect_error(poisson_scaling_solver_info(), {{"solvers", {"cg", "cg"}}}, "/params/solvers", "distinct");
+  testing::expect_param_error(poisson_scaling_solver_info(), {{"sizes", Json::array()}}, "/params/sizes", "non-empty list");
+  testing::expect_param_error(poisson_scaling_solver_info(), {{"sizes", {32, 32}}}, "/params/sizes", "distinct");
+  testing::expect_param_error(poisson_scaling_solver_info(), {{"solvers", {"cg", "cg"}}}, "/params/solvers", "distinct");
   for (const char* size : {"[1, 1]", "[1, 12]", "[12, 1]"}) {
     const std::string thin = d.write("thin.json", plume_scene(size, R"({"cell": [0, 0], "velocity": [0, 1]})"));
     EXPECT_NO_THROW(run_case({{"scene", thin}, {"steps", 3}}, d.path())) << size;

@@ -3,6 +3,8 @@
 // BlowUpError naming the step and the right phase; memory bombs are refused by their estimate.
 #include <gtest/gtest.h>
 
+#include "support/param_errors.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -24,30 +26,9 @@ namespace {
 
 const std::filesystem::path kScenes = std::filesystem::path(LUMIFLOW_SOURCE_DIR) / "experiments/scenes/sph";
 
-// Validates `params` as the harness does (a reader rooted at /params) and returns the memory
-// the case would need.
+// The memory the case would need.
 double validate(const harness::SolverInfo& solver, const Json& params) {
-  ParamReader r(params, "/params");
-  solver.validate(r);
-  return r.memory_estimate().total();
-}
-
-// The ParamError of validating `params`; a failure when there is none.
-ParamError error_of(const harness::SolverInfo& solver, const Json& params) {
-  try {
-    validate(solver, params);
-  } catch (const ParamError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for " << params.dump();
-  return ParamError("", "");
-}
-
-void expect_error(const harness::SolverInfo& solver, const Json& params, const std::string& pointer,
-                  const std::string& words) {
-  const ParamError e = error_of(solver, params);
-  EXPECT_EQ(e.pointer(), pointer) << e.what();
-  EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  return testing::validate_params(solver, params).total();
 }
 
 std::string scene(const std::string& name) { return (kScenes / name).string(); }
@@ -55,16 +36,16 @@ std::string scene(const std::string& name) { return (kScenes / name).string(); }
 // 1. dts [1e-20] made ceil(t_end/dt) overflow the step count: the try simulated nothing and
 // was reported stable. Step counts are range-checked before they are formed.
 TEST(SphRobustness, StepCountsAreRangeChecked) {
-  expect_error(wcsph_stability_solver(), {{"scene", scene("block2d_seed.json")}, {"dts", {1e-20}}}, "/params/dts",
+  testing::expect_param_error(wcsph_stability_solver(), {{"scene", scene("block2d_seed.json")}, {"dts", {1e-20}}}, "/params/dts",
                "steps");
-  expect_error(wcsph_run_solver(), {{"scene", scene("block2d_seed.json")}, {"dt", 1e-20}}, "/params/dt", "steps");
+  testing::expect_param_error(wcsph_run_solver(), {{"scene", scene("block2d_seed.json")}, {"dt", 1e-20}}, "/params/dt", "steps");
   // With the CFL rule the steps are at most cfl h / c0: a huge speed of sound is the culprit.
-  expect_error(wcsph_run_solver(),
+  testing::expect_param_error(wcsph_run_solver(),
                {{"scene", scene("dambreak2d_accurate.json")}, {"sound_speed", 1e6}, {"t_end", 100.0}},
                "/params/sound_speed", "CFL step");
-  expect_error(wcsph_run_solver(), {{"t_end", 1.0}, {"sample_every", 1e-12}}, "/params/sample_every",
+  testing::expect_param_error(wcsph_run_solver(), {{"t_end", 1.0}, {"sample_every", 1e-12}}, "/params/sample_every",
                "sampling interval");
-  expect_error(wcsph_threads_solver(), {{"steps", 2000000000}}, "/params/steps", "[1, 100000000]");
+  testing::expect_param_error(wcsph_threads_solver(), {{"steps", 2000000000}}, "/params/steps", "[1, 100000000]");
   EXPECT_NO_THROW(validate(wcsph_stability_solver(), {{"scene", scene("block2d_seed.json")}, {"dts", {1e-4, 1e-3}}}));
 }
 
@@ -72,12 +53,12 @@ TEST(SphRobustness, StepCountsAreRangeChecked) {
 // "normally"; stiffness 1e30 likewise. They are refused, and the solver refuses to start
 // with a non-finite energy limit.
 TEST(SphRobustness, NonPhysicalScalesAreRefused) {
-  expect_error(wcsph_run_solver(), {{"gravity", {0.0, -1e308}}}, "/params/gravity", "at most 1e6");
-  expect_error(wcsph_run_solver(), {{"stiffness", 1e30}}, "/params/stiffness", "at most 1e12");
-  expect_error(wcsph_run_solver(), {{"pressure_scale", "sound_speed"}, {"sound_speed", 1e15}}, "/params/sound_speed",
+  testing::expect_param_error(wcsph_run_solver(), {{"gravity", {0.0, -1e308}}}, "/params/gravity", "at most 1e6");
+  testing::expect_param_error(wcsph_run_solver(), {{"stiffness", 1e30}}, "/params/stiffness", "at most 1e12");
+  testing::expect_param_error(wcsph_run_solver(), {{"pressure_scale", "sound_speed"}, {"sound_speed", 1e15}}, "/params/sound_speed",
                "at most");
-  expect_error(wcsph_run_solver(), {{"gamma", 1e4}}, "/params/gamma", "at most 20");
-  expect_error(wcsph_run_solver(), {{"kinetic_limit", 1e300}}, "/params/kinetic_limit", "at most 1e6");
+  testing::expect_param_error(wcsph_run_solver(), {{"gamma", 1e4}}, "/params/gamma", "at most 20");
+  testing::expect_param_error(wcsph_run_solver(), {{"kinetic_limit", 1e300}}, "/params/kinetic_limit", "at most 1e6");
   WcsphParams p;
   p.blocks = {{{-0.2, -0.2}, {0.2, 0.2}, {0.0, 0.0}}};
   p.gravity = {0.0, -1e308};
@@ -146,7 +127,7 @@ TEST(SphRobustness, MemoryIsEstimatedAndCountsAreLimited) {
   Json blocks = Json::array();
   for (int i = 0; i < 10000; ++i)
     blocks.push_back({{"lo", {0.001 * i, 0.0}}, {"hi", {0.001 * i + 0.001, 0.001}}});
-  expect_error(wcsph_run_solver(),
+  testing::expect_param_error(wcsph_run_solver(),
                {{"blocks", blocks}, {"box_lo", {0.0, 0.0}}, {"box_hi", {11.0, 1.0}}, {"spacing", 0.001}, {"h", 0.002}},
                "/params/blocks", "at most");  // 1024 blocks (a spec's arrays are also bounded by the harness)
   // Frames are kept in memory until the case ends.
@@ -155,8 +136,8 @@ TEST(SphRobustness, MemoryIsEstimatedAndCountsAreLimited) {
   for (int i = 0; i < 1000; ++i) many.push_back(i * 1e-3);
   const double lots = validate(wcsph_run_solver(), {{"t_end", 1.0}, {"frames", many}, {"image_size", 2048}});
   EXPECT_GT(lots - few, 999 * 2048.0 * 2048 * 12 * 0.99);
-  expect_error(wcsph_run_solver(), {{"h", 0.04}, {"spacing", 0.002}}, "/params/h", "at most 10 particle spacings");
-  expect_error(wcsph_run_solver(), {{"walls", "particles"}, {"boundary_layers", 100000}}, "/params/boundary_layers",
+  testing::expect_param_error(wcsph_run_solver(), {{"h", 0.04}, {"spacing", 0.002}}, "/params/h", "at most 10 particle spacings");
+  testing::expect_param_error(wcsph_run_solver(), {{"walls", "particles"}, {"boundary_layers", 100000}}, "/params/boundary_layers",
                "at most 16");
 }
 
@@ -168,11 +149,11 @@ TEST(SphRobustness, SceneFileErrorsNameTheFile) {
   const std::filesystem::path bad = dir / "bad_scene.json", broken = dir / "broken_scene.json";
   std::ofstream(bad) << R"({"dim": 2, "stiffness": -1})";
   std::ofstream(broken) << "{\"dim\": 2,\n \"stiffness\": }";
-  const ParamError e = error_of(wcsph_run_solver(), {{"scene", bad.string()}});
+  const ParamError e = testing::param_error_of(wcsph_run_solver(), {{"scene", bad.string()}});
   EXPECT_EQ(e.pointer(), "/stiffness") << e.what();
   EXPECT_EQ(e.file(), bad) << e.what();
   EXPECT_NE(e.message().find("positive stiffness"), std::string::npos) << e.what();
-  const ParamError s = error_of(wcsph_run_solver(), {{"scene", broken.string()}});
+  const ParamError s = testing::param_error_of(wcsph_run_solver(), {{"scene", broken.string()}});
   EXPECT_EQ(s.file(), broken) << s.what();
   EXPECT_NE(s.message().find("line 2"), std::string::npos) << s.what();
   // The scene stays a dependency of the case (its content is part of the case id).
@@ -187,24 +168,24 @@ TEST(SphRobustness, SceneFileErrorsNameTheFile) {
 // 5. Other hostile values that ran and gave silently wrong results or hung.
 TEST(SphRobustness, DegenerateScenesAreParamErrors) {
   // Two identical blocks: coincident particles.
-  expect_error(wcsph_run_solver(),
+  testing::expect_param_error(wcsph_run_solver(),
                {{"blocks", {{{"lo", {0.0, 0.0}}, {"hi", {0.5, 0.5}}}, {{"lo", {0.0, 0.0}}, {"hi", {0.5, 0.5}}}}},
                 {"box_lo", {0.0, 0.0}}, {"box_hi", {1.0, 1.0}}},
                "/params/blocks", "do not overlap");
   // Touching blocks are fine (the two-blocks scene).
   EXPECT_NO_THROW(validate(wcsph_run_solver(), {{"scene", scene("twoblocks3d_seed.json")}, {"t_end", 0.01}}));
-  expect_error(wcsph_run_solver(), {{"blocks", Json::array()}}, "/params/blocks", "at least one fluid block");
+  testing::expect_param_error(wcsph_run_solver(), {{"blocks", Json::array()}}, "/params/blocks", "at least one fluid block");
   // Frames out of order were written at the wrong times.
-  expect_error(wcsph_run_solver(), {{"t_end", 1.0}, {"frames", {0.5, 0.1}}}, "/params/frames", "ascending");
-  expect_error(wcsph_run_solver(), {{"t_end", 1.0}, {"report_times", {0.5, 0.1}}}, "/params/report_times", "ascending");
+  testing::expect_param_error(wcsph_run_solver(), {{"t_end", 1.0}, {"frames", {0.5, 0.1}}}, "/params/frames", "ascending");
+  testing::expect_param_error(wcsph_run_solver(), {{"t_end", 1.0}, {"report_times", {0.5, 0.1}}}, "/params/report_times", "ascending");
   // The framework walls clamp positions to [lo + h + eps, hi − h − eps].
-  expect_error(wcsph_run_solver(),
+  testing::expect_param_error(wcsph_run_solver(),
                {{"walls", "framework"}, {"box_lo", {0.0, 0.0}}, {"box_hi", {0.05, 1.0}},
                 {"blocks", {{{"lo", {0.0, 0.0}}, {"hi", {0.05, 0.5}}}}}},
                "/params/box_hi", "wider than 2 (h + wall_eps)");
-  expect_error(wcsph_threads_solver(), {{"threads", 1000}}, "/params/threads", "[1, 256]");
-  expect_error(wcsph_stability_solver(), {{"dts", Json::array()}}, "/params/dts", "ascending list");
-  expect_error(wcsph_run_solver(), {{"blocks", {{{"lo", {-0.5, -0.5}}, {"hi", {0.5, 0.5}}, {"velocity", {1e9, 0.0}}}}}},
+  testing::expect_param_error(wcsph_threads_solver(), {{"threads", 1000}}, "/params/threads", "[1, 256]");
+  testing::expect_param_error(wcsph_stability_solver(), {{"dts", Json::array()}}, "/params/dts", "ascending list");
+  testing::expect_param_error(wcsph_run_solver(), {{"blocks", {{{"lo", {-0.5, -0.5}}, {"hi", {0.5, 0.5}}, {"velocity", {1e9, 0.0}}}}}},
                "/params/blocks", "at most 1e4 m/s");
 }
 
