@@ -77,11 +77,8 @@ Json load_json_file(const std::filesystem::path& file) {
   std::string text;
   try {
     text = read_file(file, kMaxJsonFileBytes);
-  } catch (const std::exception& e) {
-    std::string what = e.what();
-    const std::string prefix = file.string() + ": ";
-    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-    throw ParamError("", what, file);
+  } catch (const FileReadError& e) {
+    throw ParamError("", e.problem(), file);
   }
   return parse_json_text(text, file);
 }

@@ -20,19 +20,19 @@ std::string regular_file_problem(const fs::path& path) {
 
 std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
   if (const std::string problem = regular_file_problem(path); !problem.empty())
-    throw std::runtime_error(path.string() + ": cannot read: " + problem);
+    throw FileReadError(path, "cannot read: " + problem);
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) throw std::runtime_error(path.string() + ": cannot read its size (" + ec.message() + ")");
+  if (ec) throw FileReadError(path, "cannot read its size (" + ec.message() + ")");
   if (size > max_bytes)
-    throw std::runtime_error(path.string() + ": " + std::to_string(size) + " bytes, over the limit of " +
+    throw FileReadError(path, std::to_string(size) + " bytes, over the limit of " +
                              std::to_string(max_bytes) + " for this kind of file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open (" + std::strerror(errno) + ")");
+  if (!in) throw FileReadError(path, std::string("cannot open (") + std::strerror(errno) + ")");
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
   if (in.gcount() != static_cast<std::streamsize>(size))
-    throw std::runtime_error(path.string() + ": changed size while being read");
+    throw FileReadError(path, "changed size while being read");
   return text;
 }
 

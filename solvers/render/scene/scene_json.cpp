@@ -259,11 +259,8 @@ Scene load_scene(const std::filesystem::path& file, const SceneLoadOptions& opti
     std::string text;
     try {
       text = read_file(file, kMaxScnFileBytes);
-    } catch (const std::exception& e) {
-      std::string what = e.what();
-      const std::string prefix = file.string() + ": ";
-      if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-      throw SceneError(file.string(), "", what);
+    } catch (const FileReadError& e) {
+      throw SceneError(file.string(), "", e.problem());
     }
     return parse_scn(text, file.string(), options);
   }
