@@ -281,20 +281,6 @@ std::size_t count_cases(const Experiment& e, const Axes& order, const CaseLimits
   return total;
 }
 
-// Refuses a case whose estimated memory passes the limit, naming the parameter that drives
-// the largest part of it.
-void check_memory(const Experiment& e, const Case& c, const MemoryEstimate& estimate, const CaseLimits& limits,
-                  const OriginMap& origins) {
-  const double total = estimate.total();
-  if (!(total > limits.max_memory_bytes)) return;
-  const MemoryEstimate::Item& big = *estimate.largest();
-  MemoryEstimate at_limit = estimate;
-  at_limit.limit = limits.max_memory_bytes;
-  const std::string message = at_limit.over_limit() + " (case " + c.label + ")";
-  if (!big.file.empty()) throw SpecError(big.file, big.pointer, message);
-  throw SpecError(e.file, origins.resolve(big.pointer), message);
-}
-
 // Shortens a label that would make error lines and directory listings unreadable: the
 // first part stays readable, a hash of the whole keeps it unique.
 std::string bounded_label(const std::string& label) {
@@ -367,9 +353,10 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
     // case's memory, which is checked before anything is allocated.
     try {
       ParamReader reader(c.params, "", e.file.parent_path());
-      reader.set_memory_limit(limits.max_memory_bytes);  // refused as soon as an estimate passes it
+      // A case is refused by the estimate that takes its total over the limit, before the
+      // reader goes on to what that estimate was for (ParamReader::estimate_memory).
+      reader.set_memory_limit(limits.max_memory_bytes);
       solver->validate(reader);
-      check_memory(e, c, reader.memory_estimate(), limits, case_origins);
       for (const auto& dep : reader.dependencies())
         if (std::find(c.dependencies.begin(), c.dependencies.end(), dep) == c.dependencies.end())
           c.dependencies.push_back(dep);
