@@ -3,7 +3,7 @@
 //   lumiflow run SPEC... [--scale quick|full] [--out DIR] [--threads N] [--force] [--case LABEL]
 //   lumiflow validate SPEC... [--scale quick|full]
 //   lumiflow verify [--out DIR]
-//   lumiflow list [--solvers]
+//   lumiflow list [--solvers [--params [--markdown]]]
 //   lumiflow golden check|update [SPEC...] [--force]
 //   lumiflow plan SPEC [--scale quick|full] [--out DIR]
 //
@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/param_listing.h"
 #include "app/register_solvers.h"
 #include "core/read_file.h"
 #include "harness/build_info.h"
@@ -245,6 +246,7 @@ int main(int argc, char** argv) {
   add_run_options(run, true);
   run->add_flag("--force", options.force, "recompute complete cases");
   run->add_option("--case", only_case, "run only the case with this label");
+  run->add_option("--artifact", options.only_artifact, "compute only the shared artifact with this id (see `plan`)");
 
   auto* validate = app.add_subcommand(
       "validate", "check spec files, every case's parameters, scenes and memory estimates at both scales; run nothing");
@@ -259,6 +261,9 @@ int main(int argc, char** argv) {
 
   auto* list = app.add_subcommand("list", "the shipped experiments and what each reproduces");
   list->add_flag("--solvers", list_solvers, "list the registered solvers instead");
+  bool list_params = false, list_markdown = false;
+  list->add_flag("--params", list_params, "with --solvers: each solver's parameters (type, default, unit, bounds)");
+  list->add_flag("--markdown", list_markdown, "with --params: as the Markdown of docs/parameters.md");
   list->add_option("--experiments", experiments_dir, "experiments directory");
 
   auto* golden = app.add_subcommand("golden", "compare quick-scale results with golden/, or rewrite failing goldens");
@@ -319,6 +324,15 @@ int main(int argc, char** argv) {
     }
     if (verify->parsed()) return cmd_verify(options.out_dir);
     if (list->parsed()) {
+      if ((list_params || list_markdown) && !list_solvers) {
+        std::cerr << "error: --params and --markdown go with --solvers\n";
+        return 2;
+      }
+      if (list_markdown && !list_params) {
+        std::cerr << "error: --markdown goes with --params\n";
+        return 2;
+      }
+      if (list_params) return write_param_docs(registry.all(), list_markdown, std::cout, std::cerr) == 0 ? 0 : 1;
       if (list_solvers) {
         for (const auto* s : registry.all())
           std::cout << fmt::format("{:<24} {:<7} v{:<3} {}\n", s->name, s->family, s->version, s->summary);
@@ -334,6 +348,10 @@ int main(int argc, char** argv) {
     if (golden->parsed()) return cmd_golden(golden_action, specs, options, golden_root, registry, experiments_dir);
     if (plan->parsed()) {
       const auto loaded = load_experiments(expand_spec_args(specs), options.scale, registry, options.limits);
+      for (const auto& a : planned_artifacts(loaded))  // before the cases that need them
+        std::cout << fmt::format("{} run {} --scale {} --out {} --artifact {} --threads 1 --quiet\n", shell_quote(argv[0]),
+                                 shell_quote(a.needed_by->experiment.file.string()), options.scale,
+                                 shell_quote(options.out_dir.string()), a.artifact->id);
       for (const auto& l : loaded)
         for (const auto& c : l.cases)
           std::cout << fmt::format("{} run {} --scale {} --out {} --case {} --threads 1 --quiet\n", shell_quote(argv[0]),

@@ -2,11 +2,11 @@
 #   unit     fast checks of one piece          physics  analytic oracles of an algorithm
 #   golden   quick-scale runs against golden/  slow     anything over ~20 s
 # Each suite links only the libraries it tests (LINKS), so a test of a family cannot lean on
-# the harness unless it says so. A source that does not exist is an error: a renamed file must
-# not silently drop its suite.
+# the harness unless it says so; USES_CLI marks a suite that runs the lumiflow program. A
+# source that does not exist is an error: a renamed file must not silently drop its suite.
 set(LUMIFLOW_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 function(lumiflow_add_test_suite name label)
-  cmake_parse_arguments(PARSE_ARGV 2 suite "" "" "LINKS")
+  cmake_parse_arguments(PARSE_ARGV 2 suite "USES_CLI" "" "LINKS")
   foreach(src IN LISTS suite_UNPARSED_ARGUMENTS)
     if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
       message(FATAL_ERROR "test suite ${name}: ${CMAKE_CURRENT_SOURCE_DIR}/${src} does not exist")
@@ -18,9 +18,11 @@ function(lumiflow_add_test_suite name label)
   add_executable(${name} ${suite_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${suite_LINKS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${LUMIFLOW_TESTS_DIR})  # support/
-  target_compile_definitions(${name} PRIVATE LUMIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             LUMIFLOW_BINARY="$<TARGET_FILE:lumiflow>")
-  add_dependencies(${name} lumiflow)
+  target_compile_definitions(${name} PRIVATE LUMIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(suite_USES_CLI)  # the suite runs the lumiflow program (LUMIFLOW_BINARY)
+    target_compile_definitions(${name} PRIVATE LUMIFLOW_BINARY="$<TARGET_FILE:lumiflow>")
+    add_dependencies(${name} lumiflow)
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -5,6 +5,7 @@ add_library(lumiflow_core
   csv.cpp
   image.cpp
   json_file.cpp
+  param_docs.cpp
   param_reader.cpp
   read_file.cpp)
 target_include_directories(lumiflow_core PUBLIC ${PROJECT_SOURCE_DIR}/solvers)

@@ -24,6 +24,12 @@ ParamReader::ParamReader(const Json& object, std::string pointer, std::filesyste
     throw fail(pointer_.empty() ? "/" : pointer_, "expected an object, got " + describe_json(object));
 }
 
+ParamReader ParamReader::for_documentation(ParamDocRecorder& docs) {
+  ParamReader r(empty_json_object());
+  r.docs_ = &docs;
+  return r;
+}
+
 std::string format_bytes(double bytes) {
   char text[32];
   if (bytes >= 1e9) std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
@@ -39,6 +45,7 @@ std::string MemoryEstimate::over_limit() const {
 }
 
 void ParamReader::estimate_memory(const std::string& key, double bytes, std::string what) const {
+  if (docs_) return;  // the defaults' sizes say nothing about a case
   memory_->items.push_back({pointer_of(key), std::move(what), bytes, source_file_});
   if (memory_->limit > 0 && !(memory_->total() <= memory_->limit)) throw fail(pointer_of(key), memory_->over_limit());
 }
@@ -62,6 +69,10 @@ const Json* ParamReader::find(const std::string& key) {
 }
 
 void ParamReader::check(const std::string& key, bool ok, const std::string& expected) const {
+  if (docs_) {
+    docs_->add_constraint(pointer_of(key), expected);
+    return;
+  }
   if (ok) return;
   auto it = object_->find(key);
   throw fail(pointer_of(key),
@@ -71,6 +82,12 @@ void ParamReader::check(const std::string& key, bool ok, const std::string& expe
 ParamReader ParamReader::child(const std::string& key) const {
   known_.insert(key);
   auto it = object_->find(key);
+  if (it == object_->end() && docs_) {
+    docs_->record(pointer_of(key), "object", "");
+    ParamReader r(empty_json_object(), pointer_of(key), base_dir_);
+    r.share_records_with(*this);
+    return r;
+  }
   if (it == object_->end()) throw fail(pointer_of(key), "required object is missing");
   read_.insert(key);
   if (!it->is_object()) throw fail(pointer_of(key), "expected an object, got " + describe_json(*it));
@@ -84,6 +101,12 @@ std::vector<ParamReader> ParamReader::children(const std::string& key) const {
   known_.insert(key);
   auto it = object_->find(key);
   std::vector<ParamReader> out;
+  if (it == object_->end() && docs_) {  // one element documents the keys of every element
+    docs_->record(pointer_of(key), "list of objects", "");
+    out.emplace_back(empty_json_object(), pointer_of(key) + "/*", base_dir_);
+    out.back().share_records_with(*this);
+    return out;
+  }
   if (it == object_->end()) return out;
   read_.insert(key);
   if (!it->is_array()) throw fail(pointer_of(key), "expected an array of objects, got " + describe_json(*it));
@@ -99,6 +122,7 @@ std::vector<ParamReader> ParamReader::children(const std::string& key) const {
 }
 
 ParamReader& ParamReader::get_path(const std::string& key, std::filesystem::path& out) {
+  if (docs_) docs_->record(pointer_of(key), "file", out.empty() ? "" : Json(out.string()).dump());
   const Json* v = find(key);
   if (!v) return *this;
   if (!v->is_string()) throw fail(pointer_of(key), "expected a file path (string), got " + describe_json(*v));

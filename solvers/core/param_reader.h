@@ -15,11 +15,13 @@
 #include <utility>
 #include <memory>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "core/param_docs.h"
 #include "core/vec.h"
 
 namespace lumiflow {
@@ -71,12 +73,17 @@ struct MemoryEstimate {
   }
 };
 
+// An empty object that lives as long as the program (readers keep a reference).
+inline const Json& empty_json_object() {
+  static const Json empty = Json::object();
+  return empty;
+}
+
 // The member `key` of an object, or an empty object when absent (a reference that stays
 // valid, unlike json::value(), whose temporaries dangle in range-for loops).
 inline const Json& member_or_empty(const Json& object, const std::string& key) {
-  static const Json empty = Json::object();
   auto it = object.find(key);
-  return it == object.end() ? empty : *it;
+  return it == object.end() ? empty_json_object() : *it;
 }
 
 // "4.7 GB", "12.0 MB", "35 kB".
@@ -84,6 +91,46 @@ std::string format_bytes(double bytes);
 
 // "<value>" as it appears in the JSON, shortened for error messages.
 std::string describe_json(const Json& value);
+
+namespace detail {
+template <class T> struct IsVector : std::false_type {};
+template <class T> struct IsVector<std::vector<T>> : std::true_type {};
+template <class T> struct IsVec : std::false_type {};
+template <int N, class T> struct IsVec<Vec<N, T>> : std::true_type {};
+
+// The type of a parameter as the documentation names it.
+template <class T>
+std::string param_type_name() {
+  if constexpr (std::is_same_v<T, bool>) return "bool";
+  else if constexpr (std::is_integral_v<T>) return "integer";
+  else if constexpr (std::is_floating_point_v<T>) return "number";
+  else if constexpr (std::is_same_v<T, std::string>) return "string";
+  else if constexpr (IsVec<T>::value) return std::to_string(std::tuple_size_v<decltype(T::v)>) + " numbers";
+  else if constexpr (IsVector<T>::value) return "list of " + param_type_name<typename T::value_type>() + "s";
+  else return "value";
+}
+// A value as JSON, and a default as JSON text ("" for an empty string or list: nothing by default).
+template <class T>
+Json param_json(const T& value) {
+  if constexpr (IsVec<T>::value) {
+    Json a = Json::array();
+    for (const auto& x : value.v) a.push_back(x);
+    return a;
+  } else if constexpr (IsVector<T>::value) {
+    Json a = Json::array();
+    for (const auto& x : value) a.push_back(param_json(x));
+    return a;
+  } else {
+    return Json(value);
+  }
+}
+template <class T>
+std::string default_text(const T& value) {
+  const Json j = param_json(value);
+  const bool nothing = j.is_string() ? j.get_ref<const std::string&>().empty() : j.is_array() && j.empty();
+  return nothing ? "" : j.dump();
+}
+}  // namespace detail
 
 class ParamReader {
  public:
@@ -94,6 +141,19 @@ class ParamReader {
   explicit ParamReader(const Json& object, std::string pointer = "", std::filesystem::path base_dir = {},
                        std::filesystem::path source_file = {});
   explicit ParamReader(Json&&, std::string = "", std::filesystem::path = {}, std::filesystem::path = {}) = delete;
+
+  // A reader over an empty object that records what each read asks for into `docs` (see
+  // core/param_docs.h): keys keep their defaults, a required key or file is not demanded, a
+  // check records what it expects instead of testing it, and absent objects and lists read
+  // as one empty element, so that every key of a read() is reached. Code that loads a file
+  // or branches on a value skips the load or takes every branch when documenting().
+  static ParamReader for_documentation(ParamDocRecorder& docs);
+  bool documenting() const { return docs_ != nullptr; }
+  // Registers the documentation table of the keys this reader's read() reads.
+  ParamReader& document(std::span<const ParamDoc> table) {
+    if (docs_) docs_->add_table(pointer_, table);
+    return *this;
+  }
 
   bool has(const std::string& key) const {
     known_.insert(key);
@@ -106,11 +166,17 @@ class ParamReader {
   // Optional value: `out` keeps its default when the key is absent.
   template <class T>
   ParamReader& get(const std::string& key, T& out) {
+    if (docs_) docs_->record(pointer_of(key), detail::param_type_name<T>(), detail::default_text(out));
     if (const Json* v = find(key)) out = convert<T>(*v, pointer_of(key));
     return *this;
   }
   template <class T>
   ParamReader& require(const std::string& key, T& out) {
+    if (docs_) {
+      get(key, out);
+      docs_->mark_required(pointer_of(key));
+      return *this;
+    }
     if (!has(key)) throw fail(pointer_of(key), "required key is missing");
     return get(key, out);
   }
@@ -119,6 +185,7 @@ class ParamReader {
   template <class T>
   ParamReader& get_in(const std::string& key, T& out, T lo, T hi) {
     get(key, out);
+    if (docs_) docs_->add_constraint(pointer_of(key), "[" + number_text(lo) + ", " + number_text(hi) + "]");
     if (has(key) && !(out >= lo && out <= hi))
       throw fail(pointer_of(key), "expected " + std::string(std::is_integral_v<T> ? "an integer" : "a number") +
                                       " in [" + number_text(lo) + ", " + number_text(hi) + "], got " +
@@ -150,6 +217,7 @@ class ParamReader {
   void share_records_with(const ParamReader& parent) {
     dependencies_ = parent.dependencies_;
     memory_ = parent.memory_;
+    docs_ = parent.docs_;
   }
   // A file read on the case's behalf that no key names directly (a mesh a scene refers to).
   void add_dependency(const std::filesystem::path& file) const { dependencies_->push_back(file.lexically_normal()); }
@@ -157,6 +225,7 @@ class ParamReader {
   // An enum given as a string: names = {{"seed", Variant::Seed}, ...}.
   template <class E>
   ParamReader& get_enum(const std::string& key, E& out, const std::vector<std::pair<std::string, E>>& names) {
+    if (docs_) record_choice(key, out, names);
     const Json* v = find(key);
     if (!v) return *this;
     std::string choices;
@@ -178,6 +247,11 @@ class ParamReader {
   // the case id changes when the file's content changes.
   ParamReader& get_path(const std::string& key, std::filesystem::path& out);
   ParamReader& require_path(const std::string& key, std::filesystem::path& out) {
+    if (docs_) {
+      get_path(key, out);
+      docs_->mark_required(pointer_of(key));
+      return *this;
+    }
     if (!has(key)) throw fail(pointer_of(key), "required key is missing");
     return get_path(key, out);
   }
@@ -191,6 +265,16 @@ class ParamReader {
  private:
   const Json* find(const std::string& key);
   static std::string escape(const std::string& key);
+  template <class E>
+  void record_choice(const std::string& key, const E& out, const std::vector<std::pair<std::string, E>>& names) {
+    std::string current, choices;
+    for (const auto& [name, value] : names) {
+      choices += (choices.empty() ? "" : ", ") + ("\"" + name + "\"");
+      if (current.empty() && value == out) current = "\"" + name + "\"";
+    }
+    docs_->record(pointer_of(key), "choice", current);
+    docs_->add_constraint(pointer_of(key), "one of " + choices);
+  }
 
   template <class T>
   T convert(const Json& v, const std::string& ptr) const;
@@ -206,16 +290,11 @@ class ParamReader {
   std::filesystem::path source_file_;
   std::shared_ptr<std::vector<std::filesystem::path>> dependencies_;
   std::shared_ptr<MemoryEstimate> memory_;
+  ParamDocRecorder* docs_ = nullptr;  // set when documenting
   mutable std::set<std::string> read_;   // keys present and read
   mutable std::set<std::string> known_;  // keys asked for, present or not
 };
 
-namespace detail {
-template <class T> struct IsVector : std::false_type {};
-template <class T> struct IsVector<std::vector<T>> : std::true_type {};
-template <class T> struct IsVec : std::false_type {};
-template <int N, class T> struct IsVec<Vec<N, T>> : std::true_type {};
-}  // namespace detail
 
 template <class T>
 T ParamReader::convert(const Json& v, const std::string& ptr) const {

@@ -16,6 +16,7 @@ void check_point(const ParamReader& r, const std::string& key, const Vec3& p, co
 }  // namespace
 
 void read_camera(ParamReader r, CameraDesc& c) {
+  r.document(kCameraDocs);
   r.get("position", c.position).get("look_at", c.look_at).get("up", c.up).get("fov_deg", c.fov_deg);
   r.get_in("width", c.width, 1, kMaxImageSide).get_in("height", c.height, 1, kMaxImageSide);
   r.check("fov_deg", c.fov_deg > 0 && c.fov_deg < 180, "a vertical field of view in (0, 180) degrees");

@@ -26,6 +26,7 @@ namespace lumiflow::render {
 // read then (take_prepared), so each run reads its files once.
 inline std::shared_ptr<Scene> read_scene(ParamReader& r, const std::string& key, const std::filesystem::path& file,
                                          bool comma_quirk = true) {
+  if (r.documenting()) return std::make_shared<Scene>();  // no file: the keys' defaults only
   SceneLoadOptions o;
   o.nrenderer_comma_quirk = comma_quirk;
   o.records = &r;  // the JSON reader estimates what it reads, against the scene file's keys

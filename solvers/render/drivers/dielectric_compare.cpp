@@ -2,9 +2,8 @@
 // and total internal reflection, and through the seed's unweighted dielectric (local +
 // reflected + refracted, IOR fixed at 1.5, decay only as a cut-off).
 //
-// Parameters (defaults): scene (required), width/height 0 (the scene's; at most 65,536),
-// max_depth 50 (at most 10,000), min_weight 1e-4 (exact variant; the ray-tree bound of
-// check_whitted_tree, render.h).
+// Parameters: kDielectricDocs below and width, height (render.h); min_weight is subject to
+// the ray-tree bound of check_whitted_tree (render.h).
 // Outputs: images exact, seed, difference (|seed − exact| per channel); metrics
 // mean_exact, mean_seed, mean_abs_difference, max_abs_difference, changed_fraction
 // (pixels differing by more than 1e-3 in a channel), rays_* of each variant (prefixes
@@ -18,6 +17,12 @@
 namespace lumiflow::render {
 namespace {
 
+constexpr ParamDoc kDielectricDocs[] = {
+    {"scene", "", "the scene with a dielectric: .json or NRenderer .scn, relative to the spec"},
+    {"max_depth", "", "Whitted's tree depth"},
+    {"min_weight", "", "exact variant: a branch whose weight falls below this is not traced"},
+};
+
 struct DielectricParams {
   std::filesystem::path scene;
   int width = 0, height = 0, max_depth = 50;
@@ -25,6 +30,7 @@ struct DielectricParams {
   std::shared_ptr<Scene> loaded;  // the scene as read() found it
 
   void read(ParamReader& r) {
+    r.document(kDielectricDocs);
     r.require_path("scene", scene);
     read_image_size(r, width, height);
     r.get_in("max_depth", max_depth, 0, kMaxDepth);

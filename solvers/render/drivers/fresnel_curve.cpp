@@ -1,10 +1,7 @@
 // Solver "fresnel_curve": the Fresnel reflectance of a dielectric against the incidence
 // angle, from outside and from inside the medium, beside Schlick's approximation.
 //
-// Parameters (defaults):
-//   ior          1.5   index of refraction of the medium
-//   outside_ior  1.0   index of the surrounding medium
-//   samples      91    angles from 0 to 90 degrees inclusive (2 to 2^20, limits.h)
+// Parameters: kFresnelCurveDocs below (types, defaults, bounds: docs/parameters.md).
 //
 // Outputs: series `fresnel` (theta_deg, R_outside, R_inside, schlick_outside,
 // schlick_inside); metrics R_normal, brewster_deg (measured: where r_p² vanishes),
@@ -21,12 +18,19 @@
 namespace lumiflow::render {
 namespace {
 
+constexpr ParamDoc kFresnelCurveDocs[] = {
+    {"ior", "", "index of refraction of the medium"},
+    {"outside_ior", "", "index of refraction of the surrounding medium"},
+    {"samples", "", "incidence angles from 0 to 90 degrees inclusive"},
+};
+
 struct FresnelCurveParams {
   double ior = 1.5;
   double outside_ior = 1.0;
   int samples = 91;
 
   void read(ParamReader& r) {
+    r.document(kFresnelCurveDocs);
     r.get("ior", ior).get("outside_ior", outside_ior).get_in("samples", samples, 2, kMaxFresnelSamples);
     r.check("ior", ior > 0, "a positive index of refraction");
     r.check("outside_ior", outside_ior > 0, "a positive index of refraction");

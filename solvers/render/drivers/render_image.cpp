@@ -1,12 +1,8 @@
 // Solver "render_image": one image of a scene with one integrator (ray cast, Whitted or
 // path tracing).
 //
-// Parameters (defaults): scene (required: .json or NRenderer .scn, relative to the spec),
-// comma_quirk true (.scn only), and every key of RenderSettings (integrators/render.h):
-// integrator "whitted", width/height 0 (the scene's), spp 1, filter, whitted_variant
-// "exact", path_variant "default", max_depth (50 Whitted / 4 path), min_weight 1e-4,
-// sampler, nee, t_min, roulette "none" (+ roulette_stop_p 1e-4, roulette_q 0.25,
-// roulette_min_depth 3), accel "auto", bvh_min_primitives 16.
+// Parameters: kRenderImageDocs below and every key of RenderSettings (integrators/render.h);
+// `lumiflow list --solvers --params` gives their types, defaults and bounds.
 //
 // Limits: RenderSettings' (render.h, limits.h); the scene is read and checked at validate
 // time (common.h: read_scene), its OBJ files are inputs of the case.
@@ -21,6 +17,11 @@
 namespace lumiflow::render {
 namespace {
 
+constexpr ParamDoc kRenderImageDocs[] = {
+    {"scene", "", "the scene: .json (experiments/scenes/render) or NRenderer .scn, relative to the spec"},
+    {"comma_quirk", "", ".scn only: read a comma as NRenderer's parser does (docs/seed.md#nrenderer-scn)"},
+};
+
 struct RenderImageParams {
   std::filesystem::path scene;
   bool comma_quirk = true;
@@ -28,6 +29,7 @@ struct RenderImageParams {
   std::shared_ptr<Scene> loaded;  // the scene as read() found it
 
   void read(ParamReader& r) {
+    r.document(kRenderImageDocs);
     r.require_path("scene", scene).get("comma_quirk", comma_quirk);
     settings.read(r);
     r.finish();

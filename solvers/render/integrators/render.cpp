@@ -118,6 +118,7 @@ const Choice<Accel> kAccels[] = {
 }  // namespace
 
 void read_image_size(ParamReader& r, int& width, int& height) {
+  r.document(kImageSizeDocs);
   r.get_in("width", width, 0, kMaxImageSide).get_in("height", height, 0, kMaxImageSide);  // 0: the scene's
 }
 
@@ -127,6 +128,7 @@ void set_path_variant(PathParams& p, PathVariant variant) {
 }
 
 void RenderSettings::read(ParamReader& r) {
+  r.document(kRenderSettingsDocs);
   r.get_enum("integrator", integrator, choice_names(kIntegrators));
   read_image_size(r, width, height);
   r.get_in("spp", spp, 1, kMaxSamplesPerPixel);

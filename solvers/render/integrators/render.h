@@ -1,19 +1,8 @@
 // One image of a scene with a chosen integrator: camera rays per pixel filter, the tile
 // loop, ray counters.
 //
-// Parameters (defaults), read by RenderSettings::read:
-//   integrator  "ray_cast" | "whitted" | "path" ("whitted")
-//   width, height  pixels (0: the scene camera's, NRenderer default 500×500)
-//   spp         samples per pixel (1)
-//   filter      "corner": NRenderer's shoot(j/W, i/H), no jitter (ray cast, Whitted)
-//               "box": uniform over the pixel, shoot((j+ξ)/W, (i+ξ)/H)
-//               "nrenderer": SimplePathTracing's jitter ξ ∈ [−1, 1]² around the corner
-//               default: "corner" for ray_cast/whitted, "box" for path (the seed path
-//               variant defaults to "nrenderer")
-//   whitted_variant "exact"|"seed", max_depth (whitted 50, path 4), min_weight 1e-4,
-//   path_variant "default"|"seed", sampler "cosine"|"uniform" (seed: uniform),
-//   nee (seed: false), mis (true), t_min, roulette, roulette_stop_p, roulette_q, roulette_min_depth,
-//   accel "auto"|"bvh"|"none", bvh_min_primitives 16 (scene.h: the measured crossover)
+// Parameters: kRenderSettingsDocs below, read by RenderSettings::read (types, defaults and
+// bounds come from the reading code: `lumiflow list --solvers --params`, docs/parameters.md).
 // Limits (limits.h): width, height ≤ 65,536; spp ≤ 2^20; max_depth ≤ 10,000; the Whitted
 // ray-tree bound of check_whitted_tree once the scene is known.
 #pragma once
@@ -24,6 +13,31 @@
 #include "render/integrators/integrators.h"
 
 namespace lumiflow::render {
+
+inline constexpr ParamDoc kImageSizeDocs[] = {
+    {"width", "px", "image width; 0: the scene camera's (NRenderer's default 500)"},
+    {"height", "px", "image height; 0: the scene camera's (NRenderer's default 500)"},
+};
+
+inline constexpr ParamDoc kRenderSettingsDocs[] = {
+    {"integrator", "", "ray_cast: first hit, Lambert; whitted: mirror and dielectric trees; path: path tracing"},
+    {"spp", "", "samples per pixel"},
+    {"whitted_variant", "", "exact: Fresnel-weighted with total internal reflection; seed: the report's unweighted sum"},
+    {"path_variant", "", "default: cosine sampling with next-event estimation; seed: the report's path tracer "
+                         "(uniform hemisphere, no NEE, NRenderer's pixel jitter)"},
+    {"filter", "", "corner: NRenderer's shoot(j/W, i/H); box: uniform over the pixel; nrenderer: jitter in "
+                   "[-1, 1]^2 around the corner. Default: corner for ray_cast and whitted, box for path, "
+                   "nrenderer for the seed path variant"},
+    {"max_depth", "", "bounces: Whitted's tree depth (default 50) or the path length cap (default 4)"},
+    {"min_weight", "", "Whitted: a branch whose weight falls below this is not traced"},
+    {"sampler", "", "path: hemisphere sampling of the diffuse bounce (the seed variant: uniform)"},
+    {"nee", "", "path: next-event estimation, a shadow ray to the area light at every diffuse hit "
+                "(the seed variant: false)"},
+    {"mis", "", "path with nee: weight light and BSDF samples by the power heuristic"},
+    {"t_min", "scene units", "ray offset against self-intersection (default: Whitted 0.01, path 1e-3)"},
+    {"accel", "", "auto: a BVH from bvh_min_primitives primitives on; bvh: always; none: a loop over the primitives"},
+    {"bvh_min_primitives", "", "auto: the scene size from which a BVH pays (measured crossover)"},
+};
 
 enum class IntegratorKind { RayCast, Whitted, Path };
 enum class PixelFilter { Corner, Box, NRenderer };

@@ -73,7 +73,17 @@ inline constexpr RouletteChoice kRouletteChoices[] = {
      }},
 };
 
+// The keys RouletteParams::read reads with an empty prefix.
+inline constexpr ParamDoc kRouletteDocs[] = {
+    {"roulette", "", "Russian roulette: none, seed (the report's, biased), fixed (q after min_depth, compensated), "
+                     "throughput (pbrt-v4's q = 1 - max throughput, compensated)"},
+    {"roulette_stop_p", "", "seed: stop probability at every call, without compensation"},
+    {"roulette_q", "", "fixed: stop probability per bounce from roulette_min_depth on"},
+    {"roulette_min_depth", "", "fixed and throughput: the first depth at which a path may be stopped"},
+};
+
 inline void RouletteParams::read(ParamReader& r, const std::string& prefix) {
+  if (prefix.empty()) r.document(kRouletteDocs);
   r.get_enum(prefix + "roulette", kind, choice_names(kRouletteChoices));
   r.get(prefix + "roulette_stop_p", stop_p).get(prefix + "roulette_q", q).get(prefix + "roulette_min_depth", min_depth);
   r.check(prefix + "roulette_stop_p", stop_p >= 0 && stop_p < 1, "a probability in [0, 1)");
