@@ -5,11 +5,13 @@ lumiflow_embed_text(${CMAKE_BINARY_DIR}/generated/embedded_schemas.cpp lumiflow:
   ${LUMIFLOW_SCHEMAS})
 
 add_library(lumiflow_harness
+  artifact.cpp
   atomic_file.cpp
   free_cores.cpp
   golden.cpp
   progress.cpp
   provenance.cpp
+  repeat.cpp
   run_store.cpp
   runner.cpp
   sha256.cpp

@@ -119,6 +119,15 @@ GoldenReport check_golden(const Experiment& e, const Case& c, const fs::path& ca
   validate_against_schema(golden, "golden.schema.json", report.golden_file);
   const Json metrics = read_metrics(case_dir);
 
+  // The record is this case's: a record moved to a new label by hand (a renamed sweep value)
+  // still names its old case and old image files until `golden update` rewrites it.
+  {
+    const std::string recorded = golden.value("case", std::string());
+    GoldenCheck check{"record", recorded == c.label,
+                      recorded == c.label ? "" : "the record names case \"" + recorded + "\" (run `lumiflow golden update`)"};
+    if (!check.pass) report.checks.push_back(check);
+  }
+
   // Every metric the spec asks to check must be in the golden record and in the results.
   for (const auto& [name, tol] : member_or_empty(e.golden, "metrics").items()) {
     GoldenCheck check{"metric " + name, false, ""};

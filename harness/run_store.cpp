@@ -1,18 +1,22 @@
 #include "harness/run_store.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <ctime>
+#include <exception>
+#include <sstream>
 
 #include "harness/atomic_file.h"
-#include "core/blowup.h"
 #include "core/parallel.h"
 #include "harness/sha256.h"
 #include "harness/build_info.h"
+#include "harness/repeat.h"
 
 namespace lumiflow::harness {
 
@@ -148,7 +152,6 @@ std::vector<std::string> write_outputs(const fs::path& dir, const CaseOutputs& o
     metrics[k] = v;
   }
   put("metrics.json", metrics.dump(2) + "\n");
-  put("timings.json", Json(out.timings()).dump(2) + "\n");
   for (const auto& [name, s] : out.all_series()) put(name + ".csv", s.to_csv());
   for (const auto& [name, entry] : out.images()) {
     for (float v : entry.image.values())
@@ -162,55 +165,266 @@ std::vector<std::string> write_outputs(const fs::path& dir, const CaseOutputs& o
 
 }  // namespace
 
-CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& registry, const RunOptions& options,
-                    Progress& progress, int index, int total) {
-  CaseResult result;
-  result.dir = case_directory(options, e, c);
-  const CaseState state = case_state(result.dir);
-  if (!options.force && state == CaseState::Complete) {
-    result.status = CaseStatus::Skipped;
-    result.message = "complete, skipped";
-    return result;
-  }
-  std::string recompute_reason;
-  if (state == CaseState::Tampered) recompute_reason = " (recomputed: a file differed from its recorded SHA-256)";
-  const SolverInfo* solver = registry.find(e.solver);
-  const fs::path experiment_dir = result.dir.parent_path();
-  fs::create_directories(experiment_dir);
-  const fs::path staging = experiment_dir / fmt::format(".staging-{}-{}", c.id, ::getpid());
+namespace {
+
+// What one computation runs: a solver on parameters (read against base_dir) with a seed.
+struct Computation {
+  const SolverInfo& solver;
+  const Json& params;
+  fs::path base_dir;
+  std::uint64_t rng_seed = 0;
+  std::string id;  // names the staging directory
+  int repeat = 1;
+  const Experiment* declared = nullptr;  // the outputs a case must produce (none for an artifact)
+  const std::map<std::string, StoredArtifact>* artifacts = nullptr;
+};
+
+struct Computed {
+  double wall_seconds = 0;  // of the first repetition
+  std::vector<std::string> warnings;
+  bool completed_elsewhere = false;  // another run put the same bits into place first
+};
+
+// Runs the computation `repeat` times (the same bits each time), writes its outputs, its
+// timings, `manifest` (with the times, threads and images added) and DONE into a staging
+// directory beside `final_dir`, and swaps that into place; an older complete copy is
+// removed only afterwards. Throws when anything fails, leaving no staging directory.
+Computed compute_into(const Computation& comp, const fs::path& final_dir, Json manifest, const RunOptions& options,
+                      Progress& progress, int index, int total, const std::string& progress_label) {
+  const fs::path parent = final_dir.parent_path();
+  fs::create_directories(parent);
+  const fs::path staging = parent / fmt::format(".staging-{}-{}", comp.id, ::getpid());
   std::error_code ec;
   fs::remove_all(staging, ec);
   fs::create_directories(staging);
-
-  const int threads = options.threads > 0 ? options.threads : static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
-  CaseOutputs outputs;
-  const std::string started = utc_now();
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = process_cpu_seconds();
-  progress.start_case(index, total, e.name + "/" + c.label);
+  Computed result;
   try {
-    ThreadScope scope(threads);
-    CaseContext ctx{threads, e.seed, options.scale, e.file.parent_path(), outputs, progress};
-    ParamReader reader(c.params, "", e.file.parent_path());
-    solver->run(reader, ctx);
-    progress.end_case();
-    result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const double cpu = process_cpu_seconds() - cpu0;
-    if (auto missing = missing_outputs(e, outputs); !missing.empty()) {
-      std::string list;
-      for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-      throw std::runtime_error("the solver did not produce the declared outputs: " + list);
+    const int threads = options.threads > 0 ? options.threads : static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
+    const std::string started = utc_now();
+    const auto load_before = load_average();
+    TimingRuns timings;
+    CaseOutputs outputs;
+    double first_cpu = 0;
+    for (int rep = 0; rep < comp.repeat; ++rep) {
+      CaseOutputs this_run;
+      progress.start_case(index, total, comp.repeat > 1 ? fmt::format("{} (run {}/{})", progress_label, rep + 1, comp.repeat)
+                                                        : progress_label);
+      const auto wall0 = std::chrono::steady_clock::now();
+      const double cpu0 = process_cpu_seconds();
+      {
+        ThreadScope scope(threads);
+        CaseContext ctx{threads, comp.rng_seed, options.scale, comp.base_dir, this_run, progress, comp.artifacts};
+        ParamReader reader(comp.params, "", comp.base_dir);
+        comp.solver.run(reader, ctx);
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      const double cpu = process_cpu_seconds() - cpu0;
+      progress.end_case();
+      timings.add(this_run, wall, cpu);
+      if (rep == 0) {
+        result.wall_seconds = wall;
+        first_cpu = cpu;
+        outputs = std::move(this_run);
+      } else if (const std::string d = first_difference(outputs, this_run); !d.empty()) {
+        throw std::runtime_error(fmt::format(
+            "repetition {} of {} did not give the same bits as the first ({}): a repeated case must be "
+            "deterministic; look for a race or a random number without a fixed seed",
+            rep + 1, comp.repeat, d));
+      }
+    }
+    if (comp.declared) {
+      if (auto missing = missing_outputs(*comp.declared, outputs); !missing.empty()) {
+        std::string list;
+        for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+        throw std::runtime_error("the solver did not produce the declared outputs: " + list);
+      }
     }
     std::vector<std::string> files = write_outputs(staging, outputs);
+    write_file_atomic(staging / "timings.json", timings.document(comp.repeat, load_before, load_average()).dump(2) + "\n");
+    files.push_back("timings.json");
 
     Json images = Json::object();
     for (const auto& [name, entry] : outputs.images())
       images[name] = {{"width", entry.image.width()}, {"height", entry.image.height()},
                       {"channels", entry.image.channels()}, {"display", display_name(entry.display)},
                       {"has_variance", !entry.variance.empty()}};
+    manifest["repeat"] = comp.repeat;
+    manifest["threads"] = threads;
+    manifest["started_utc"] = started;
+    manifest["wall_seconds"] = result.wall_seconds;
+    manifest["cpu_seconds"] = first_cpu;
+    manifest["images"] = images;
+    manifest["warnings"] = outputs.warnings();
+    manifest["build"] = provenance_json();
+    write_file_atomic(staging / "manifest.json", manifest.dump(2) + "\n");
+    files.push_back("manifest.json");
+    // DONE, written last, lists every file with its SHA-256, so a result edited afterwards
+    // is noticed (and recomputed) instead of being taken as complete.
+    Json sha = Json::object();
+    for (const auto& f : files) sha[f] = sha256_file(staging / f);
+    write_file_atomic(staging / "DONE", Json{{comp.declared ? "case_id" : "artifact_id", comp.id}, {"files", files}, {"sha256", sha}}.dump() + "\n");
+
+    // Swap the finished directory into place; an older complete one is removed only afterwards.
+    const fs::path old = parent / fmt::format(".old-{}-{}", comp.id, ::getpid());
+    if (fs::exists(final_dir)) fs::rename(final_dir, old, ec);
+    fs::rename(staging, final_dir, ec);
+    if (ec) {
+      // Another run (e.g. a parallel ctest) finished the same id first: same id, same bits,
+      // so its complete copy stands and this one is dropped.
+      if (!case_is_complete(final_dir)) throw fs::filesystem_error("cannot move the results into place", staging, final_dir, ec);
+      fs::remove_all(staging, ec);
+      result.completed_elsewhere = true;
+    }
+    fs::remove_all(old, ec);
+    result.warnings = outputs.warnings();
+  } catch (...) {
+    progress.end_case();
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  return result;
+}
+
+// The message of a failed computation.
+std::string failure_message(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::bad_alloc&) {
+    return "out of memory while computing the case: an allocation its memory estimate did not foresee, "
+           "or other processes hold the memory (lower the parameters that size it)";
+  } catch (const std::exception& err) {
+    return err.what();  // a BlowUpError names the step, the phase and the cause
+  } catch (...) {
+    return "an unknown exception";
+  }
+}
+
+// An exclusive flock on a file, held until destruction (or the process's end: a killed run
+// never leaves a lock held).
+class FileLock {
+ public:
+  explicit FileLock(const fs::path& file) : fd_(::open(file.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644)) {
+    if (fd_ < 0) throw std::runtime_error("cannot open the lock file " + file.string());
+    while (::flock(fd_, LOCK_EX) != 0)
+      if (errno != EINTR) throw std::runtime_error("cannot lock " + file.string());
+  }
+  ~FileLock() { ::close(fd_); }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+int timed_repetitions(const fs::path& case_dir) {
+  try {
+    return stored_repeat(Json::parse(read_file(case_dir / "timings.json")));
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+}  // namespace
+
+ArtifactSupply::ArtifactSupply(const SolverRegistry& registry, const RunOptions& options, std::ostream& log,
+                               Progress& progress)
+    : registry_(registry), options_(options), log_(log), progress_(progress) {}
+
+StoredArtifact ArtifactSupply::provide(const Experiment& e, const Artifact& a, const std::string& needed_by, int index,
+                                       int total) {
+  const fs::path dir = artifact_directory(options_.out_dir, a.id);
+  const std::string where = fmt::format("{}/{}", kArtifactsDir, a.id);
+  if (auto it = failed_.find(a.id); it != failed_.end())
+    throw std::runtime_error(fmt::format("artifact {} ({}) failed: {}", where, a.solver, it->second));
+  StoredArtifact stored(a.id, a.solver, dir);
+  if (ready_.count(a.id)) {
+    ++reused_;
+    return stored;
+  }
+  fs::create_directories(dir.parent_path());
+  const FileLock lock(dir.parent_path() / (".lock-" + a.id));
+  const CaseState state = case_state(dir);
+  if (state == CaseState::Complete && !options_.force) {
+    ready_.insert(a.id);
+    ++reused_;
+    log_ << fmt::format("artifact {} [{}] complete, reused\n", where, a.solver);
+    return stored;
+  }
+  const SolverInfo* producer = registry_.find(a.solver);
+  Json deps = Json::array();
+  for (std::size_t i = 0; i < a.dependencies.size(); ++i)
+    deps.push_back({{"path", a.dependencies[i].string()}, {"sha256", a.dependency_sha256[i]}});
+  Json manifest = {
+      {"artifact_id", a.id},
+      {"solver", a.solver},
+      {"solver_version", a.solver_version},
+      {"family", producer ? producer->family : ""},
+      {"params", a.params},
+      {"rng_seed", a.rng_seed},
+      {"spec_dir", a.base_dir.lexically_normal().string()},
+      {"input_files", deps},
+      {"scale", options_.scale},
+      {"first_needed_by", needed_by},
+      {"needed_by_spec", e.file.lexically_normal().string()},
+  };
+  try {
+    if (!producer) throw std::logic_error("its producer " + a.solver + " is not registered");
+    const Computation comp{*producer, a.params, a.base_dir, a.rng_seed, a.id, 1, nullptr, nullptr};
+    const Computed done = compute_into(comp, dir, std::move(manifest), options_, progress_, index, total,
+                                       fmt::format("{} for {}", where, needed_by));
+    ++computed_;
+    ready_.insert(a.id);
+    log_ << fmt::format("artifact {} [{}] computed in {:.2f} s for {}{}{}\n", where, a.solver, done.wall_seconds, needed_by,
+                        state == CaseState::Tampered ? " (recomputed: a file differed from its recorded SHA-256)" : "",
+                        done.completed_elsewhere ? " (another run completed it first)" : "");
+    for (const auto& w : done.warnings) log_ << fmt::format("        warning: {}\n", w);
+    log_.flush();
+  } catch (...) {
+    const std::string why = failure_message(std::current_exception());
+    failed_[a.id] = why;
+    throw std::runtime_error(fmt::format("artifact {} ({}) failed: {}", where, a.solver, why));
+  }
+  return stored;
+}
+
+std::map<std::string, StoredArtifact> ArtifactSupply::provide(const Experiment& e, const Case& c, int index, int total) {
+  std::map<std::string, StoredArtifact> out;
+  for (const auto& [name, a] : c.artifacts)
+    out.emplace(name, provide(e, a, e.name + "/" + c.label, index, total));
+  return out;
+}
+
+CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& registry, const RunOptions& options,
+                    Progress& progress, int index, int total, ArtifactSupply* artifacts) {
+  CaseResult result;
+  result.dir = case_directory(options, e, c);
+  const int repeat = e.repeat_for(options.scale);
+  const CaseState state = case_state(result.dir);
+  std::string recompute_reason;
+  if (state == CaseState::Tampered) recompute_reason = " (recomputed: a file differed from its recorded SHA-256)";
+  if (!options.force && state == CaseState::Complete) {
+    const int timed = timed_repetitions(result.dir);
+    if (timed >= repeat) {
+      result.status = CaseStatus::Skipped;
+      result.message = "complete, skipped";
+      return result;
+    }
+    recompute_reason = fmt::format(" (recomputed: timed {} time(s), the spec asks for {})", timed, repeat);
+  }
+  const SolverInfo* solver = registry.find(e.solver);
+  try {
+    std::map<std::string, StoredArtifact> stored;
+    if (!c.artifacts.empty()) {
+      std::ostringstream quiet_log;
+      ArtifactSupply own(registry, options, quiet_log, progress);
+      stored = (artifacts ? *artifacts : own).provide(e, c, index, total);
+    }
     Json deps = Json::array();
     for (std::size_t i = 0; i < c.dependencies.size(); ++i)
       deps.push_back({{"path", c.dependencies[i].string()}, {"sha256", c.dependency_sha256[i]}});
+    Json used = Json::object();
+    for (const auto& [name, a] : c.artifacts)
+      used[name] = {{"id", a.id}, {"solver", a.solver}, {"dir", (fs::path(kArtifactsDir) / a.id).string()}};
     Json manifest = {
         {"experiment", e.name},
         {"title", e.title},
@@ -223,57 +437,24 @@ CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& re
         {"solver", e.solver},
         {"solver_version", solver->version},
         {"scale", options.scale},
-        {"seed", e.seed},
+        {"rng_seed", e.rng_seed},
         {"sweep", c.sweep_values},
         {"params", c.params},
         {"input_files", deps},
-        {"threads", threads},
-        {"started_utc", started},
-        {"wall_seconds", result.wall_seconds},
-        {"cpu_seconds", cpu},
-        {"images", images},
-        {"warnings", outputs.warnings()},
-        {"build", provenance_json()},
+        {"artifacts", used},
     };
-    write_file_atomic(staging / "manifest.json", manifest.dump(2) + "\n");
-    files.push_back("manifest.json");
-    // DONE, written last, lists every file with its SHA-256, so a result edited afterwards
-    // is noticed (and recomputed) instead of being taken as complete.
-    Json sha = Json::object();
-    for (const auto& f : files) sha[f] = sha256_file(staging / f);
-    write_file_atomic(staging / "DONE", Json{{"case_id", c.id}, {"files", files}, {"sha256", sha}}.dump() + "\n");
-
-    // Swap the finished case into place; an older complete case is removed only afterwards.
-    const fs::path old = experiment_dir / fmt::format(".old-{}-{}", c.id, ::getpid());
-    if (fs::exists(result.dir)) fs::rename(result.dir, old, ec);
-    fs::rename(staging, result.dir, ec);
+    const Computation comp{*solver, c.params, e.file.parent_path(), e.rng_seed, c.id, repeat, &e, &stored};
+    const Computed done = compute_into(comp, result.dir, std::move(manifest), options, progress, index, total,
+                                       e.name + "/" + c.label);
     result.status = CaseStatus::Computed;
-    result.message = fmt::format("computed in {:.2f} s", result.wall_seconds) + recompute_reason;
-    result.warnings = outputs.warnings();
-    if (ec) {
-      // Another run (e.g. a parallel ctest) finished the same case first: same id, same
-      // bits, so its complete case stands and this copy is dropped.
-      if (!case_is_complete(result.dir)) throw fs::filesystem_error("cannot move the case into place", staging, result.dir, ec);
-      fs::remove_all(staging, ec);
-      result.message += " (another run completed it first)";
-    }
-    fs::remove_all(old, ec);
-  } catch (const BlowUpError& err) {
-    progress.end_case();
-    fs::remove_all(staging, ec);
+    result.wall_seconds = done.wall_seconds;
+    result.message = fmt::format("computed in {:.2f} s", done.wall_seconds) +
+                     (repeat > 1 ? fmt::format(" (first of {} identical runs)", repeat) : "") + recompute_reason +
+                     (done.completed_elsewhere ? " (another run completed it first)" : "");
+    result.warnings = done.warnings;
+  } catch (...) {
     result.status = CaseStatus::Failed;
-    result.message = err.what();
-  } catch (const std::bad_alloc&) {
-    progress.end_case();
-    fs::remove_all(staging, ec);
-    result.status = CaseStatus::Failed;
-    result.message = "out of memory while computing the case: an allocation its memory estimate did not foresee, "
-                     "or other processes hold the memory (lower the parameters that size it)";
-  } catch (const std::exception& err) {
-    progress.end_case();
-    fs::remove_all(staging, ec);
-    result.status = CaseStatus::Failed;
-    result.message = err.what();
+    result.message = failure_message(std::current_exception());
   }
   return result;
 }

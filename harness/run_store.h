@@ -2,7 +2,8 @@
 //
 //   manifest.json  resolved parameters, spec hash, build and machine provenance, times
 //   metrics.json   named scalar results (deterministic)
-//   timings.json   wall/CPU times of phases (not deterministic)
+//   timings.json   wall/CPU times of phases, over the spec's repetitions (not deterministic;
+//                  format: repeat.h)
 //   <series>.csv   series; <image>.png (for viewing) and <image>.pfm (exact floats)
 //   DONE           written last: the list of files with their SHA-256; a case without it
 //                  is not complete, and one whose files no longer match it was tampered with
@@ -10,8 +11,14 @@
 // A case is computed in a staging directory beside its final place and renamed into place
 // at the end, so an interrupted run never leaves a case that looks complete, and --force
 // never destroys a good case before its replacement is finished.
+//
+// Shared artifacts (artifact.h) are written the same way to <store>/_artifacts/<id>/, with a
+// manifest of their own; a case's manifest lists the artifacts it used under "artifacts".
 #pragma once
 #include <filesystem>
+#include <map>
+#include <ostream>
+#include <set>
 #include <string>
 
 #include "harness/spec.h"
@@ -25,6 +32,7 @@ struct RunOptions {
   CaseLimits limits;
   bool force = false;
   bool quiet = false;
+  std::string only_artifact;  // run: compute only the shared artifact with this id (plan's lines)
 };
 
 enum class CaseStatus { Computed, Skipped, Failed };
@@ -47,13 +55,38 @@ bool case_is_complete(const std::filesystem::path& dir);
 
 // Removes what killed runs left in an experiment's directory: `.staging-<id>-<pid>` (a case
 // being computed) and `.old-<id>-<pid>` (a case being replaced by --force) whose process is
-// gone. Returns how many were removed.
+// gone. Returns how many were removed. <store>/_artifacts is cleaned the same way.
 int remove_leftovers(const std::filesystem::path& experiment_dir);
 
-// Runs one case (or skips it when complete and not forced). Never throws for solver
-// failures: they are returned as Failed with the message (blow-ups name step and phase).
+// The shared artifacts of one run. An artifact missing from the store is computed when a
+// case first needs it, under a lock (<store>/_artifacts/.lock-<id>, flock), so that runs in
+// parallel on one store compute it once; with --force it is recomputed once per run.
+class ArtifactSupply {
+ public:
+  ArtifactSupply(const SolverRegistry& registry, const RunOptions& options, std::ostream& log, Progress& progress);
+  // The outputs of every artifact case `c` needs, each complete in the store. Throws
+  // std::runtime_error naming the artifact when one cannot be computed.
+  std::map<std::string, StoredArtifact> provide(const Experiment& e, const Case& c, int index, int total);
+  StoredArtifact provide(const Experiment& e, const Artifact& a, const std::string& needed_by, int index, int total);
+  int computed() const { return computed_; }  // producer runs
+  int reused() const { return reused_; }      // uses of an artifact already in the store
+
+ private:
+  const SolverRegistry& registry_;
+  const RunOptions& options_;
+  std::ostream& log_;
+  Progress& progress_;
+  std::set<std::string> ready_;                 // complete, and (under --force) recomputed by this run
+  std::map<std::string, std::string> failed_;   // id -> why
+  int computed_ = 0, reused_ = 0;
+};
+
+// Runs one case (or skips it when complete and not forced, and timed at least as many times
+// as the spec asks). Never throws for solver failures: they are returned as Failed with the
+// message (blow-ups name step and phase). The artifacts the case needs come from `artifacts`
+// (a supply of its own when null).
 CaseResult run_case(const Experiment& e, const Case& c, const SolverRegistry& registry, const RunOptions& options,
-                    Progress& progress, int index, int total);
+                    Progress& progress, int index, int total, ArtifactSupply* artifacts = nullptr);
 
 // Reads a case's metrics.json.
 Json read_metrics(const std::filesystem::path& case_dir);

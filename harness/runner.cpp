@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <set>
 
 namespace lumiflow::harness {
 
@@ -29,6 +30,30 @@ RunSummary run_experiments(const std::vector<LoadedExperiment>& experiments, con
   for (const auto& l : experiments)
     for (const auto& c : l.cases) total += only_case.empty() || c.label == only_case;
   Progress progress(!options.quiet && Progress::stderr_is_terminal());
+  ArtifactSupply artifacts(registry, options, log, progress);
+  if (const int removed = remove_leftovers(options.out_dir / kArtifactsDir); removed > 0)
+    log << fmt::format("cleaned {}/: removed {} director{} left by killed runs\n", kArtifactsDir, removed,
+                       removed == 1 ? "y" : "ies");
+  if (!options.only_artifact.empty()) {
+    for (const auto& planned : planned_artifacts(experiments)) {
+      if (planned.artifact->id != options.only_artifact) continue;
+      const LoadedExperiment& l = *planned.needed_by;
+      try {
+        artifacts.provide(l.experiment, *planned.artifact, l.experiment.name, 0, 1);
+      } catch (const std::exception& err) {
+        ++summary.failed;
+        summary.failures.push_back(err.what());
+      }
+      summary.artifacts_computed = artifacts.computed();
+      summary.artifacts_reused = artifacts.reused();
+      summary.computed = artifacts.computed();
+      summary.skipped = artifacts.reused();
+      return summary;
+    }
+    throw SpecError(experiments.empty() ? std::filesystem::path() : experiments.front().experiment.file, "",
+                    "no case of these experiments needs an artifact with id " + options.only_artifact +
+                        " (`lumiflow plan` lists them)");
+  }
   int index = 0;
   for (const auto& l : experiments) {
     if (const int removed = remove_leftovers(options.out_dir / l.experiment.name); removed > 0)
@@ -36,7 +61,7 @@ RunSummary run_experiments(const std::vector<LoadedExperiment>& experiments, con
                          removed == 1 ? "y" : "ies");
     for (const auto& c : l.cases) {
       if (!only_case.empty() && c.label != only_case) continue;
-      const CaseResult r = run_case(l.experiment, c, registry, options, progress, index++, total);
+      const CaseResult r = run_case(l.experiment, c, registry, options, progress, index++, total, &artifacts);
       const char* status = r.status == CaseStatus::Computed ? "done   " : r.status == CaseStatus::Skipped ? "skipped" : "FAILED ";
       log << fmt::format("{} {}/{} [{}] {}\n", status, l.experiment.name, c.label, c.id, r.message);
       for (const auto& w : r.warnings) log << fmt::format("        warning: {}\n", w);
@@ -51,7 +76,19 @@ RunSummary run_experiments(const std::vector<LoadedExperiment>& experiments, con
       }
     }
   }
+  summary.artifacts_computed = artifacts.computed();
+  summary.artifacts_reused = artifacts.reused();
   return summary;
+}
+
+std::vector<PlannedArtifact> planned_artifacts(const std::vector<LoadedExperiment>& experiments) {
+  std::vector<PlannedArtifact> out;
+  std::set<std::string> seen;
+  for (const auto& l : experiments)
+    for (const auto& c : l.cases)
+      for (const auto& [name, a] : c.artifacts)
+        if (seen.insert(a.id).second) out.push_back(PlannedArtifact{&a, &l});
+  return out;
 }
 
 }  // namespace lumiflow::harness

@@ -19,6 +19,8 @@ void CaseOutputs::metric(const std::string& name, double value) {
 
 void CaseOutputs::timing(const std::string& name, double seconds) {
   check_name(name);
+  if (name == "wall_s" || name == "cpu_s")
+    throw std::invalid_argument("timing name '" + name + "' is the harness's own (the whole case's time)");
   timings_[name] = seconds;
 }
 
@@ -39,8 +41,18 @@ void CaseOutputs::image_with_variance(const std::string& name, Image mean, Image
   images_.insert_or_assign(name, ImageEntry{std::move(mean), std::move(variance_of_mean), display});
 }
 
+const StoredArtifact& CaseContext::artifact(const std::string& name) const {
+  if (artifacts) {
+    const auto it = artifacts->find(name);
+    if (it != artifacts->end()) return it->second;
+  }
+  throw std::logic_error("artifact '" + name + "' was not declared by the case's parameters (their artifacts())");
+}
+
 void SolverRegistry::add(SolverInfo info) {
   if (solvers_.count(info.name)) throw std::logic_error("solver registered twice: " + info.name);
+  if (!info.validate_case && info.validate)  // a solver made without make_solver needs no artifacts
+    info.validate_case = [validate = info.validate](ParamReader& r, ArtifactNeeds&) { validate(r); };
   std::string name = info.name;
   solvers_.emplace(std::move(name), std::move(info));
 }

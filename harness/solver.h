@@ -11,7 +11,9 @@
 //
 // The harness validates every case's parameters (by reading them) before anything runs,
 // gives the run function its outputs and progress, and writes the run store. Bump the
-// version whenever a change alters results: it is part of every case id.
+// version whenever a change alters results: it is part of every case id. A parameter struct
+// may also declare the shared artifacts its case needs (`void artifacts(ArtifactNeeds&) const`,
+// see artifact.h); the run function reads them with ctx.artifact(name).
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -23,6 +25,7 @@
 #include "core/csv.h"
 #include "core/image.h"
 #include "core/param_reader.h"
+#include "harness/artifact.h"
 #include "harness/progress.h"
 
 namespace lumiflow::harness {
@@ -35,6 +38,7 @@ enum class Display { Linear, Sqrt, Srgb };
 class CaseOutputs {
  public:
   void metric(const std::string& name, double value);
+  // `wall_s` and `cpu_s` are the harness's own (the whole case, per repetition).
   void timing(const std::string& name, double seconds);
   void series(const std::string& name, Series series);
   void image(const std::string& name, Image image, Display display = Display::Linear);
@@ -68,11 +72,16 @@ class CaseOutputs {
 
 struct CaseContext {
   int threads = 1;                    // the OpenMP thread count is already set to this
-  std::uint64_t seed = 0;             // base seed of the experiment
+  std::uint64_t rng_seed = 0;         // base seed of the random number streams (spec key rng_seed)
   std::string scale = "quick";        // "quick" or "full"
   std::filesystem::path spec_dir;     // directory of the spec file
   CaseOutputs& out;
   Progress& progress;
+  const std::map<std::string, StoredArtifact>* artifacts = nullptr;  // by the names the driver gave them
+
+  // The stored outputs of an artifact the parameters declared (artifact.h); throws
+  // std::logic_error for a name they did not declare.
+  const StoredArtifact& artifact(const std::string& name) const;
 };
 
 struct SolverInfo {
@@ -81,6 +90,9 @@ struct SolverInfo {
   int version = 1;
   std::string summary;
   std::function<void(ParamReader&)> validate;
+  // What the harness calls at validate time: validate, and collect the shared artifacts the
+  // case needs (the parameter struct's `artifacts(ArtifactNeeds&) const`, when it has one).
+  std::function<void(ParamReader&, ArtifactNeeds&)> validate_case;
   std::function<void(ParamReader&, CaseContext&)> run;
 };
 
@@ -95,6 +107,11 @@ SolverInfo make_solver(std::string name, std::string family, int version, std::s
   info.validate = [](ParamReader& r) {
     Params p;
     p.read(r);
+  };
+  info.validate_case = [](ParamReader& r, ArtifactNeeds& needs) {
+    Params p;
+    p.read(r);
+    if constexpr (requires(const Params& q, ArtifactNeeds& n) { q.artifacts(n); }) p.artifacts(needs);
   };
   info.run = [run](ParamReader& r, CaseContext& ctx) {
     Params p;

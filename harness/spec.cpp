@@ -210,7 +210,7 @@ Experiment load_experiment(const fs::path& file) {
   e.reproduces = e.raw["reproduces"].get<std::string>();
   e.description = e.raw.value("description", "");
   e.solver = e.raw["solver"].get<std::string>();
-  e.seed = e.raw.value("seed", std::uint64_t{0});
+  e.rng_seed = e.raw.value("rng_seed", std::uint64_t{0});
   if (e.raw.contains("golden")) e.golden = e.raw["golden"];
   const Json& outputs = e.raw["outputs"];
   e.metrics = outputs.value("metrics", std::vector<std::string>{});
@@ -254,7 +254,61 @@ struct OriginMap {
   }
 };
 
+// The artifact `request` of case `label`, validated by its producer's reader (relative paths
+// against the spec's directory, memory against the limit) and given its id: the hash of the
+// producer and its version, the parameters, the seed and the content of the files it reads.
+// `resolved` keeps the ones already validated (every case of a sweep usually asks for one).
+Artifact resolve_artifact(const Experiment& e, const std::string& label, const ArtifactRequest& request,
+                          const SolverRegistry& registry, const CaseLimits& limits,
+                          std::map<std::string, Artifact>& resolved) {
+  const fs::path base_dir = e.file.parent_path();
+  const std::string key =
+      Json{{"solver", request.solver}, {"params", request.params}, {"seed", request.rng_seed}, {"base_dir", base_dir.string()}}
+          .dump();
+  if (auto it = resolved.find(key); it != resolved.end()) return it->second;
+  const std::string what = fmt::format("the artifact '{}' ({}) of case {}", request.name, request.solver, label);
+  const SolverInfo* producer = registry.find(request.solver);
+  if (!producer) throw SpecError(e.file, "/solver", what + ": its producer is not a registered solver");
+  Artifact a;
+  a.solver = request.solver;
+  a.solver_version = producer->version;
+  a.params = request.params;
+  a.rng_seed = request.rng_seed;
+  a.base_dir = base_dir;
+  try {
+    ParamReader reader(a.params, "", base_dir);
+    reader.set_memory_limit(limits.max_memory_bytes);
+    ArtifactNeeds nested(a.params, a.rng_seed);
+    producer->validate_case(reader, nested);
+    if (!nested.requests().empty())
+      throw SpecError(e.file, "/solver", what + ": its producer needs artifacts of its own, which is not supported");
+    for (const auto& dep : reader.dependencies())
+      if (std::find(a.dependencies.begin(), a.dependencies.end(), dep) == a.dependencies.end())
+        a.dependencies.push_back(dep);
+  } catch (const ParamError& err) {
+    throw SpecError(err.file().empty() ? e.file : err.file(), "", what + ": " + err.pointer() + ": " + err.message());
+  }
+  for (const auto& dep : a.dependencies) {
+    try {
+      a.dependency_sha256.push_back(sha256_file(dep));
+    } catch (const std::exception& err) {
+      throw SpecError(e.file, "/params", std::string(err.what()) + " (an input file of " + what + ")");
+    }
+  }
+  const Json canonical = {{"solver", a.solver}, {"solver_version", a.solver_version}, {"params", a.params},
+                          {"seed", a.rng_seed},     {"inputs", a.dependency_sha256}};
+  a.id = sha256_hex(canonical.dump()).substr(0, 16);
+  resolved.emplace(key, a);
+  return a;
+}
+
 }  // namespace
+
+int Experiment::repeat_for(const std::string& scale) const {
+  const Json& scale_spec = member_or_empty(member_or_empty(raw, "scales"), scale);
+  if (scale_spec.contains("repeat")) return scale_spec["repeat"].get<int>();
+  return raw.value("repeat", 1);
+}
 
 double default_max_memory_bytes() {
   const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES));
@@ -328,6 +382,7 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
 
   std::vector<Case> cases;
   cases.reserve(total);
+  std::map<std::string, Artifact> resolved;  // the artifacts validated so far, by their request
   std::map<std::string, Json> labels;  // label -> the sweep values that gave it
   std::vector<std::size_t> index(order.size(), 0);
   for (std::size_t n = 0; n < total; ++n) {
@@ -350,13 +405,15 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
                                   describe_json(it->second), describe_json(c.sweep_values), c.label));
 
     // Validate by reading with the solver's own parameter reader; it also estimates the
-    // case's memory, which is checked before anything is allocated.
+    // case's memory, which is checked before anything is allocated, and names the shared
+    // artifacts the case needs.
+    ArtifactNeeds needs(c.params, e.rng_seed);
     try {
       ParamReader reader(c.params, "", e.file.parent_path());
       // A case is refused by the estimate that takes its total over the limit, before the
       // reader goes on to what that estimate was for (ParamReader::estimate_memory).
       reader.set_memory_limit(limits.max_memory_bytes);
-      solver->validate(reader);
+      solver->validate_case(reader, needs);
       for (const auto& dep : reader.dependencies())
         if (std::find(c.dependencies.begin(), c.dependencies.end(), dep) == c.dependencies.end())
           c.dependencies.push_back(dep);
@@ -364,6 +421,8 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
       if (!err.file().empty() && err.file() != e.file)
         throw SpecError(err.file(), err.pointer(), err.message() + " (read for " + e.file.string() + ", case " + c.label + ")");
       throw SpecError(e.file, case_origins.resolve(err.pointer()), err.message() + " (case " + c.label + ")");
+    } catch (const std::invalid_argument& err) {  // an artifact asked for with a bad name or parameters
+      throw SpecError(e.file, "/solver", std::string(err.what()) + " (case " + c.label + ")");
     }
     for (const auto& dep : c.dependencies) {
       try {
@@ -373,10 +432,21 @@ std::vector<Case> expand_cases(const Experiment& e, const std::string& scale, co
       }
     }
 
-    // Case id: hash of the canonical typed configuration and the solver version.
+    Json artifact_ids = Json::object();
+    for (const auto& request : needs.requests()) {
+      Artifact a = resolve_artifact(e, c.label, request, registry, limits, resolved);
+      artifact_ids[request.name] = a.id;
+      c.artifacts.emplace(request.name, std::move(a));
+    }
+
+    // Case id: hash of the canonical typed configuration and the solver version (and the
+    // ids of the artifacts it uses: their results are inputs of the case). The RNG seed is
+    // hashed under the name "seed" it had before the spec key became rng_seed, so that the
+    // ids of existing run stores stay valid.
     Json canonical = {{"solver", e.solver},        {"solver_version", solver->version},
-                      {"params", c.params},        {"seed", e.seed},
+                      {"params", c.params},        {"seed", e.rng_seed},
                       {"inputs", c.dependency_sha256}};
+    if (!artifact_ids.empty()) canonical["artifacts"] = artifact_ids;
     c.id = sha256_hex(canonical.dump()).substr(0, 16);
     cases.push_back(std::move(c));
 

@@ -34,10 +34,12 @@ struct Experiment {
   std::string file_sha256;
   Json raw;
   std::string name, title, reproduces, description, solver;
-  std::uint64_t seed = 0;
+  std::uint64_t rng_seed = 0;  // spec key rng_seed: the base of every random number stream
   Json golden = Json::object();
   std::vector<std::string> metrics, series, images;  // declared outputs
   std::string family() const { return file.parent_path().filename().string(); }
+  // Timed repetitions of each case at a scale: scales.<scale>.repeat, else repeat, else 1.
+  int repeat_for(const std::string& scale) const;
 };
 
 struct Case {
@@ -46,6 +48,7 @@ struct Case {
   Json params = Json::object();  // resolved parameters
   std::vector<std::filesystem::path> dependencies;
   std::vector<std::string> dependency_sha256;
+  std::map<std::string, Artifact> artifacts;  // the shared artifacts it needs, by the names its driver gave them
   std::string id;  // 16 hex digits
 };
 
@@ -61,7 +64,8 @@ struct CaseLimits {
 };
 
 // The cases at a scale ("quick" or "full"), each validated by the solver's reader (which
-// also estimates its memory: see ParamReader::estimate_memory). Labels are unique: two
+// also estimates its memory: see ParamReader::estimate_memory), with the artifacts each
+// needs validated by their producers' readers (artifact.h). Labels are unique: two
 // sweep values that would give one label are an error. Throws SpecError naming the spec
 // path a bad value came from (or the scene file, for a value read from one).
 std::vector<Case> expand_cases(const Experiment& experiment, const std::string& scale,
@@ -83,6 +87,8 @@ Json parse_json_file(const std::filesystem::path& file);
 // its arrays (sweep values, output names) at most this many items.
 inline constexpr std::size_t kMaxSpecStringLength = 4096;
 inline constexpr std::size_t kMaxSpecArrayItems = 4096;
+// The most timed repetitions of a case a spec may ask for.
+inline constexpr int kMaxRepeat = 1000;
 // Throws SpecError at the first string or key of `node` longer than kMaxSpecStringLength, or
 // array longer than kMaxSpecArrayItems.
 void check_sizes(const Json& node, const std::filesystem::path& file, const std::string& pointer = "");

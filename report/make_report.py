@@ -29,6 +29,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "report"))  # cost_accuracy
 
 
 def read_pfm(path: Path) -> np.ndarray:
@@ -42,6 +43,18 @@ def read_pfm(path: Path) -> np.ndarray:
     return np.flipud(data.reshape(height, width, channels)).copy()
 
 
+def read_timings(path: Path) -> tuple[dict, dict]:
+    """A case's timings.json as ({name: {"median", "min", "max", "runs"}}, {"repeat", "load_average"}).
+    The older flat form ({name: seconds}) reads as one run of each timing."""
+    if not path.exists():
+        return {}, {"repeat": 0}
+    data = json.loads(path.read_text())
+    if isinstance(data.get("timings"), dict) and "repeat" in data:
+        return data["timings"], {"repeat": data["repeat"], "load_average": data.get("load_average")}
+    flat = {k: v for k, v in data.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+    return {k: {"median": v, "min": v, "max": v, "runs": [v]} for k, v in flat.items()}, {"repeat": 1}
+
+
 class Case:
     """One complete case of the run store."""
 
@@ -49,11 +62,19 @@ class Case:
         self.dir = directory
         self.manifest = json.loads((directory / "manifest.json").read_text())
         self.metrics = json.loads((directory / "metrics.json").read_text())
-        timings = directory / "timings.json"
-        self.timings = json.loads(timings.read_text()) if timings.exists() else {}
+        self.timing_stats, self.timing_info = read_timings(directory / "timings.json")
+        # Each timing's median over the repetitions (its only value for a single run).
+        self.timings = {k: v["median"] for k, v in self.timing_stats.items()}
         self.label = self.manifest["case"]
         self.sweep = self.manifest.get("sweep", {})
         self.params = self.manifest.get("params", {})
+
+    def timing(self, name: str) -> tuple[float, float, float]:
+        """(median, min, max) seconds of a timing over the case's repetitions; NaN when absent."""
+        t = self.timing_stats.get(name)
+        if t is None:
+            return (np.nan, np.nan, np.nan)
+        return (float(t["median"]), float(t["min"]), float(t["max"]))
 
     def csv(self, name: str) -> pd.DataFrame:
         return pd.read_csv(self.dir / f"{name}.csv")
@@ -140,6 +161,29 @@ class Context:
     def table(self, df: pd.DataFrame, caption: str, float_format: str = "{:.6g}") -> None:
         table_html = df.to_html(index=False, float_format=lambda v: float_format.format(v), border=0, classes="data")
         self.entries.append({"kind": "table", "html": table_html, "caption": caption})
+
+    def pareto(self, df: pd.DataFrame, caption: str, time: str = "time", error: str = "error",
+               label: str = "setting", time_min: str | None = None, time_max: str | None = None, seed=None,
+               error_name: str = "error", ax=None) -> list[bool]:
+        """Error against run time on log–log axes with the Pareto front, each front point labelled
+        with its setting and the seed's setting (a label or list of labels) starred
+        (report/cost_accuracy.py). Draws into `ax` when given (the caller then adds the
+        figure), else into a figure of its own. Returns the front mask."""
+        from cost_accuracy import draw_pareto
+        if ax is not None:
+            return draw_pareto(ax, df, time, error, label, time_min, time_max, seed, error_name=error_name)
+        fig, own = self.new_figure(size=(5.6, 4.2))
+        front = draw_pareto(own, df, time, error, label, time_min, time_max, seed, error_name=error_name)
+        self.figure(fig, caption)
+        return front
+
+    def cheapest(self, df: pd.DataFrame, bounds, caption: str, time: str = "time", error: str = "error",
+                 label: str = "setting") -> pd.DataFrame:
+        """The table "cheapest setting with error ≤ ε" for each bound ε (report/cost_accuracy.py)."""
+        from cost_accuracy import cheapest
+        t = cheapest(df, bounds, time, error, label)
+        self.table(t, caption)
+        return t
 
 
 def shipped_specs(experiments: Path) -> list[Path]:

@@ -37,6 +37,10 @@ endif()
 # The layers of the top-level CMakeLists.txt: no library includes a layer above it.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.cmake)
 set_tests_properties(layering PROPERTIES LABELS "unit")
+# docs/parameters.md is what the solvers' documentation tables say today.
+add_test(NAME param_docs COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DLUMIFLOW=$<TARGET_FILE:lumiflow>
+                                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_param_docs.cmake)
+set_tests_properties(param_docs PROPERTIES LABELS "unit")
 add_subdirectory(golden)
 add_subdirectory(report)
 

@@ -188,13 +188,13 @@ void BM_BvhBuild(benchmark::State& st) {
 
 // A whole frame: Whitted on whitted_cornell (depth 50) or path tracing, threads from range(1).
 void BM_Frame(benchmark::State& st) {
-  const int kind = int(st.range(0));  // 0 Whitted exact, 1 Whitted seed, 2 path default 4 spp, 3 ray cast
+  const int kind = int(st.range(0));  // 0 Whitted exact, 1 Whitted unweighted (the seed's), 2 path default 4 spp, 3 ray cast
   const int threads = int(st.range(1));
   const Accel accel = Accel(st.range(2));
   const Scene& s = scene(kind == 2 ? 1 : (kind == 3 ? 0 : 2), accel);
   RenderSettings rs;
   rs.width = rs.height = 500;
-  if (kind == 1) rs.whitted.variant = WhittedVariant::Seed;
+  if (kind == 1) rs.whitted.variant = WhittedVariant::Unweighted;
   if (kind == 2) { rs.integrator = IntegratorKind::Path; rs.filter = PixelFilter::Box; rs.spp = 4; }
   if (kind == 3) rs.integrator = IntegratorKind::RayCast;
   ThreadScope scope(threads);
@@ -204,7 +204,7 @@ void BM_Frame(benchmark::State& st) {
     rays = o.rays;
     benchmark::DoNotOptimize(o.mean.data());
   }
-  const char* names[] = {"whitted exact", "whitted seed", "path 4spp", "ray cast"};
+  const char* names[] = {"whitted exact", "whitted unweighted", "path 4spp", "ray cast"};
   st.SetLabel(std::string(names[kind]) + (s.uses_bvh() ? " bvh" : " linear"));
   st.counters["rays"] = benchmark::Counter(double(rays.total()));
   st.counters["primary"] = benchmark::Counter(double(rays.primary));
@@ -215,13 +215,13 @@ void BM_Frame(benchmark::State& st) {
 
 // Whitted's negligible-weight cut on and off, one thread, 250×250: range(0) scene
 // (1 path_tracing_cornel: Lambertian only; 2 whitted_cornell), range(1) variant (0 exact,
-// 1 seed), range(2) 0 the cut on (min_weight 1e-4, default), 1 off (min_weight 0, exact
+// 1 unweighted), range(2) 0 the cut on (min_weight 1e-4, default), 1 off (min_weight 0, exact
 // only). The ray counters say what the cut saves; the image is the same up to its bias.
 void BM_WhittedSkips(benchmark::State& st) {
   const Scene& s = scene(int(st.range(0)));
   RenderSettings rs;
   rs.width = rs.height = 250;
-  if (st.range(1) == 1) rs.whitted.variant = WhittedVariant::Seed;
+  if (st.range(1) == 1) rs.whitted.variant = WhittedVariant::Unweighted;
   if (st.range(2) == 1) rs.whitted.min_weight = 0.0;
   ThreadScope scope(1);
   RayCounts rays;
@@ -231,7 +231,7 @@ void BM_WhittedSkips(benchmark::State& st) {
     benchmark::DoNotOptimize(o.mean.data());
   }
   const char* modes[] = {"weight cut", "no weight cut"};
-  st.SetLabel(std::string(kSceneNames[st.range(0)]) + (st.range(1) == 1 ? " seed, " : " exact, ") + modes[st.range(2)]);
+  st.SetLabel(std::string(kSceneNames[st.range(0)]) + (st.range(1) == 1 ? " unweighted, " : " exact, ") + modes[st.range(2)]);
   st.counters["rays"] = benchmark::Counter(double(rays.total()));
   st.counters["secondary"] = benchmark::Counter(double(rays.secondary));
 }

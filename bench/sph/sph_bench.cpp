@@ -5,7 +5,10 @@
 // also with the particles renumbered every 20 steps (reorder_every), by cells in Z-order or in
 // the grid's order, and the 100k dam break also from a random particle order (what a long run
 // without renumbering comes to).
-// Neighbour pairs are deterministic counters; phase times are seconds per step. Every step
+// DFSPH and IISPH steps of the same 3D dam breaks (6,750 and 99,846 particles, cubic spline,
+// CFL step of at most 5 ms, tolerance 0.01 %), 1 and 2 threads, with the pressure-solver
+// iterations per step as counters.
+// Neighbour pairs and solver iterations are deterministic counters; phase times are seconds per step. Every step
 // benchmark runs a fixed number of steps after 20 warm-up steps (the same work each time:
 // for the seed scenes, the fall before the impact).
 //   build/bin/lumiflow-bench-sph [--benchmark_filter=...]
@@ -18,6 +21,7 @@
 #include "core/blowup.h"
 #include "core/parallel.h"
 #include "core/rng.h"
+#include "sph/fluid/pressure_solvers.h"
 #include "sph/neighbors/uniform_grid.h"
 #include "sph/wcsph/wcsph.h"
 
@@ -60,14 +64,14 @@ WcsphParams seed2d() {
   WcsphParams p;
   p.jitter = 1.0;
   p.pressure_kernel = KernelKind::Poly6;
-  p.kernel_constants = KernelConstants::Seed;
+  p.kernel_constants = KernelConstants::Laplacian30;
   return p;
 }
 
 // experiments/scenes/sph/twoblocks3d_seed.json
 WcsphParams seed3d() {
   WcsphParams p;
-  p.kernel_constants = KernelConstants::Seed;
+  p.kernel_constants = KernelConstants::Laplacian30;
   p.dim = 3;
   p.box_lo = {-0.02, -0.02, -0.02};
   p.box_hi = {1.22, 1.22, 1.22};
@@ -131,6 +135,7 @@ void run_steps(benchmark::State& state, WcsphParams params, int reorder_every = 
   for (int k = 0; k < 20; ++k) s.step();  // leave the initial lattice
   const auto before = s.phase_seconds();
   const std::int64_t steps0 = s.steps();
+  const double t0 = s.time();
   try {
     for (auto _ : state) s.step();
   } catch (const BlowUpError& e) {
@@ -147,6 +152,8 @@ void run_steps(benchmark::State& state, WcsphParams params, int reorder_every = 
   state.counters["particles"] = static_cast<double>(s.fluid().size());
   state.counters["pairs"] = static_cast<double>(s.neighbours().pairs());
   state.counters["us_per_particle_step"] = 1e6 * total / static_cast<double>(s.fluid().size());
+  state.counters["dt_mean_ms"] = 1e3 * (s.time() - t0) / steps;
+  state.counters["s_per_simulated_s"] = total * steps / (s.time() - t0);
   // Peak resident memory of the whole process so far, per particle (an upper bound).
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -208,5 +215,78 @@ BENCHMARK(BM_WcsphStepDamBreak3D100kCellOrder)->Arg(1)->Arg(2)->ArgName("threads
 BENCHMARK(BM_WcsphStepDamBreak3D100kScrambled)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
 BENCHMARK(BM_WcsphStepDamBreak3D100kScrambledZOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
 BENCHMARK(BM_WcsphStepDamBreak3D100kScrambledCellOrder)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(30);
+
+// The incompressible solvers on a dam break: the cubic spline for density and pressure (their
+// gradient is the density kernel's), the longest step 5 ms. Arg: threads. Counters: the
+// density and divergence iterations per timed step (deterministic), seconds per phase and per
+// simulated second, µs per particle-step and per particle-step and iteration.
+WcsphParams incompressible(WcsphParams p) {
+  p.density_kernel = KernelKind::CubicSpline;
+  p.pressure_kernel = KernelKind::CubicSpline;
+  p.dt = 5e-3;
+  return p;
+}
+
+void run_pressure_steps(benchmark::State& state, PressureSolver kind, const WcsphParams& params,
+                        const PressureSolveParams& solve = {}) {
+  ThreadScope threads(static_cast<int>(state.range(0)));
+  const std::unique_ptr<SphSolver<3>> sp = make_pressure_solver<3>(kind, params, solve, 1);
+  SphSolver<3>& s = *sp;
+  for (int k = 0; k < 20; ++k) s.step();  // leave the initial lattice (and the first solves)
+  const auto before = s.phase_times();
+  const double t0 = s.time();
+  const std::int64_t steps0 = s.steps();
+  double density_it = 0, divergence_it = 0;
+  try {
+    for (auto _ : state) {
+      s.step();
+      density_it += s.last_solve().density_iterations;
+      divergence_it += s.last_solve().divergence_iterations;
+    }
+  } catch (const BlowUpError& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const double steps = static_cast<double>(s.steps() - steps0);
+  const auto after = s.phase_times();
+  double total = 0;
+  for (std::size_t ph = 0; ph < after.size(); ++ph) {
+    const double t = (after[ph].second - before[ph].second) / steps;
+    state.counters["s_" + after[ph].first] = t;
+    total += t;
+  }
+  const double n = static_cast<double>(s.fluid().size());
+  state.counters["particles"] = n;
+  state.counters["density_iterations"] = density_it / steps;
+  state.counters["divergence_iterations"] = divergence_it / steps;
+  state.counters["dt_mean_ms"] = 1e3 * (s.time() - t0) / steps;
+  state.counters["s_per_simulated_s"] = total * steps / (s.time() - t0);
+  state.counters["us_per_particle_step"] = 1e6 * total / n;
+  state.counters["us_per_particle_step_iteration"] =
+      1e6 * total / n / std::max(1.0, (density_it + divergence_it) / steps);
+}
+void BM_DfsphStepDamBreak3D(benchmark::State& state) {
+  run_pressure_steps(state, PressureSolver::Dfsph, incompressible(dambreak3d()));
+}
+// The full last-step stiffness as the warm start (warm_start_factor 1; the default is half).
+void BM_DfsphStepDamBreak3DFullWarmStart(benchmark::State& state) {
+  PressureSolveParams q;
+  q.warm_start_factor = 1.0;
+  run_pressure_steps(state, PressureSolver::Dfsph, incompressible(dambreak3d()), q);
+}
+void BM_IisphStepDamBreak3D(benchmark::State& state) {
+  run_pressure_steps(state, PressureSolver::Iisph, incompressible(dambreak3d()));
+}
+void BM_DfsphStepDamBreak3D100k(benchmark::State& state) {
+  run_pressure_steps(state, PressureSolver::Dfsph, incompressible(dambreak3d_100k()));
+}
+void BM_IisphStepDamBreak3D100k(benchmark::State& state) {
+  run_pressure_steps(state, PressureSolver::Iisph, incompressible(dambreak3d_100k()));
+}
+BENCHMARK(BM_DfsphStepDamBreak3D)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
+BENCHMARK(BM_DfsphStepDamBreak3DFullWarmStart)->Arg(1)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
+BENCHMARK(BM_IisphStepDamBreak3D)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
+BENCHMARK(BM_DfsphStepDamBreak3D100k)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
+BENCHMARK(BM_IisphStepDamBreak3D100k)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
 
 }  // namespace

@@ -5,9 +5,9 @@ import pandas as pd
 
 def build(ctx):
     c = ctx.cases[0]
-    exact, seed, diff = c.pfm("exact"), c.pfm("seed"), c.pfm("difference")
+    exact, unweighted, diff = c.pfm("exact"), c.pfm("unweighted"), c.pfm("difference")
     fig, axes = ctx.new_figure(ncols=3, size=(13, 4.6))
-    for ax, img, title in zip(axes, (exact, seed), ("exact Fresnel + TIR", "seed: local + reflected + refracted")):
+    for ax, img, title in zip(axes, (exact, unweighted), ("exact Fresnel + TIR", "seed (unweighted): local + reflected + refracted")):
         ax.imshow(np.sqrt(np.clip(img, 0, 1)), interpolation="nearest")
         ax.set_title(title, fontsize=9)
         ax.axis("off")
@@ -23,12 +23,12 @@ def build(ctx):
     m = c.metrics
     ctx.table(pd.DataFrame([
         {"quantity": "mean radiance, exact", "value": m["mean_exact"]},
-        {"quantity": "mean radiance, seed", "value": m["mean_seed"]},
+        {"quantity": "mean radiance, seed", "value": m["mean_unweighted"]},
         {"quantity": "mean |seed − exact|", "value": m["mean_abs_difference"]},
         {"quantity": "max |seed − exact|", "value": m["max_abs_difference"]},
         {"quantity": "fraction of pixels changed (> 1e-3)", "value": m["changed_fraction"]},
         {"quantity": "rays, exact", "value": m["exact_rays_total"]},
-        {"quantity": "rays, seed", "value": m["seed_rays_total"]},
+        {"quantity": "rays, seed", "value": m["unweighted_rays_total"]},
         {"quantity": "time exact (s)", "value": c.timings.get("exact_s", float("nan"))},
-        {"quantity": "time seed (s)", "value": c.timings.get("seed_s", float("nan"))},
+        {"quantity": "time seed (s)", "value": c.timings.get("unweighted_s", float("nan"))},
     ]), "Image statistics of the two dielectric models (linear radiance, before clamping).")

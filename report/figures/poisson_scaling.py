@@ -32,5 +32,5 @@ def build(ctx):
         ctx.figure(fig, f"{dim}D: relative residual against solve time for each Poisson solver, from p = 0, on the "
                         f"pressure system of the seed's scene after 20 plume steps. The residual per iteration is exact "
                         f"(recorded); time is the measured time per iteration of a separate unmonitored solve.")
-    ctx.table(pd.DataFrame(rows), "Iterations to ‖r‖/‖b‖ ≤ 1e-6 (seed_jacobi: its 50-sweep rule), final residual and "
+    ctx.table(pd.DataFrame(rows), "Iterations to ‖r‖/‖b‖ ≤ 1e-6 (jacobi_undamped: its 50-sweep rule), final residual and "
                                   "time per solve (timings, this machine, default thread count).")

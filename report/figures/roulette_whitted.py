@@ -14,11 +14,11 @@ def build(ctx):
     base = df[df.rr == "none"]
     if len(base):
         df["speed-up"] = float(base["time (s)"].iloc[0]) / df["time (s)"]
-    ctx.table(df, "Whitted (seed variant) with the seed's uncompensated roulette. With one ray per pixel a stop of "
+    ctx.table(df, "Whitted (the seed's unweighted variant) with the seed's uncompensated roulette. With one ray per pixel a stop of "
                   "the camera ray leaves a black pixel (expected fraction = stop probability); deeper stops drop "
                   "reflected/refracted light. The rays saved bound any speed-up: the seed's 28.8 % cannot come from "
                   "stopping 1e-4 of the calls.")
-    c = next((c for c in ctx.cases if c.sweep.get("rr") == "seed:1e-2"), ctx.cases[0])
+    c = next((c for c in ctx.cases if c.sweep.get("rr") == "uncompensated:1e-2"), ctx.cases[0])
     fig, ax = ctx.new_figure()
     ax.imshow(np.sqrt(np.clip(c.pfm("image"), 0, 1)), interpolation="nearest")
     ax.set_title(f"rr = {c.sweep.get('rr')}", fontsize=9)

@@ -11,6 +11,22 @@ def _frames(case, prefix):
     return steps
 
 
+def _stripes(ctx, df, where):
+    """The period-2 stripe measure per step (solvers/euler/README.md#period-2-stripes)."""
+    names = [n for n in ("density", "u", "v", "w") if f"stripe_{n}" in df]
+    if not names:
+        return
+    fig, ax = ctx.new_figure(size=(6.5, 3.4))
+    for n in names:
+        ax.semilogy(df["time"], df[f"stripe_{n}"].clip(lower=1e-12), label=n)
+    ax.set_ylabel("period-2 share of the energy")
+    ctx.time_axes([ax], legend=True)
+    ctx.figure(fig, "Share of each field's energy in the period-2 mode along x (the grid's Nyquist wavenumber; "
+                    "Hann-windowed, mean included) in the 8 cell rows " + where + ", per step. Stripes two cells wide "
+                    "show as a share of 1e-3 and more in v; the density's share also holds the smoke front entering "
+                    "the layer.")
+
+
 def build(ctx):
     c = ctx.cases[0]
     steps = _frames(c, "density")
@@ -37,9 +53,10 @@ def build(ctx):
                     "conserve it exactly), kinetic energy, and the largest divergence before and after the projection. "
                     "After a converged projection the divergence left equals the uniform compression that the inflow "
                     "through the closed box forces (the per-region mean removed from the right-hand side).")
+    _stripes(ctx, df, "under the right half of the plate and one column past its end (cells 50…75, rows 42…49)")
     m = c.metrics
     ctx.table(pd.DataFrame([{"quantity": k, "value": m[k]} for k in
                             ("final_mass", "final_kinetic_energy", "worst_max_div", "mean_iterations", "max_iterations",
-                             "worst_relative_residual") if k in m] +
+                             "worst_relative_residual", "max_stripe_density", "max_stripe_u", "max_stripe_v") if k in m] +
                            [{"quantity": "step time (ms)", "value": 1e3 * c.timings.get("step_seconds", float("nan"))}]),
               "Summary of the run (iterations and residual of multigrid-PCG per projection; step time is a timing).")

@@ -41,8 +41,20 @@ def build(ctx):
     axes[1].semilogy(df["time"], df["iterations"], label="mgpcg iterations")
     axes[1].set_xlabel("t (s)"); axes[1].legend(fontsize=7)
     ctx.figure(fig, "Smoke mass, divergence left after each projection and multigrid-PCG iterations per step (3D).")
+    names = [n for n in ("density", "u", "v", "w") if f"stripe_{n}" in df]
+    if names:
+        fig, ax = ctx.new_figure(size=(6.5, 3.4))
+        for n in names:
+            ax.semilogy(df["time"], df[f"stripe_{n}"].clip(lower=1e-12), label=n)
+        ax.set_ylabel("period-2 share of the energy")
+        ctx.time_axes([ax], legend=True)
+        ctx.figure(fig, "Share of each field's energy in the period-2 mode along x (Hann-windowed, mean included) in the "
+                        "8 cell rows under the cube, x from its middle to one column past its end (cells 6…9, y 16…20, "
+                        "z 8…15), per step. The layer is only 4 cells long and the source's one-cell jet sits at its "
+                        "edge, so here the measure sees the jet rather than stripes (linear density scores as much).")
     m = c.metrics
     ctx.table(pd.DataFrame([{"quantity": k, "value": m[k]} for k in
-                            ("final_mass", "final_kinetic_energy", "worst_max_div", "mean_iterations", "max_iterations") if k in m] +
+                            ("final_mass", "final_kinetic_energy", "worst_max_div", "mean_iterations", "max_iterations",
+                             "max_stripe_density", "max_stripe_u", "max_stripe_v", "max_stripe_w") if k in m] +
                            [{"quantity": "step time (ms)", "value": 1e3 * c.timings.get("step_seconds", float("nan"))}]),
               "Summary of the 3D run.")

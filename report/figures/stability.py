@@ -8,10 +8,10 @@ def build(ctx):
             "smallest_unstable_dt", "blowup_step"]
     ctx.table(df[[c for c in cols if c in df.columns]].sort_values(["kernel_constants", "pressure_kernel", "stiffness"]),
               "Largest time step of the list without a BlowUpError within the run (0: none), its CFL number dt·c0/h, the "
-              "smallest unstable dt and the step at which that run blew up. seed3d (the 3D kernel constants in 2D) "
+              "smallest unstable dt and the step at which that run blew up. 3d_in_2d (the 3D kernel constants in 2D) "
               "blows up at every dt within the first steps: the density comes out 31× too high.", float_format="{:.4g}")
     fig, axes = ctx.new_figure(ncols=2, size=(10, 3.6))
-    for consts, ax in zip(["seed", "seed3d"], axes):
+    for consts, ax in zip(["laplacian_30", "3d_in_2d"], axes):
         sub = df[df.kernel_constants == consts]
         for kern, g in sub.groupby("pressure_kernel"):
             g = g.sort_values("stiffness")

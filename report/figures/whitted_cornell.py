@@ -10,7 +10,7 @@ def _display(img):
 def build(ctx):
     cases = {(c.params.get("integrator", "whitted"), c.sweep.get("whitted_variant")): c for c in ctx.cases}
     shown = [("whitted", "exact", "Whitted, exact Fresnel + TIR"),
-             ("whitted", "seed", "Whitted, seed variant (unweighted)"),
+             ("whitted", "unweighted", "Whitted, the seed's unweighted variant"),
              ("ray_cast", "exact", "NRenderer ray cast")]
     shown = [s for s in shown if (s[0], s[1]) in cases]
     fig, axes = ctx.new_figure(ncols=len(shown), size=(4.2 * len(shown), 4.4))

@@ -28,7 +28,13 @@ DocumentedParam* ParamDocRecorder::find(const std::string& key) {
 
 void ParamDocRecorder::record(const std::string& pointer, std::string type, std::string default_value) {
   const std::string key = display_key(pointer);
-  if (find(key)) return;  // the first read of a key documents it
+  if (DocumentedParam* p = find(key)) {  // the first read of a key documents it
+    if (p->type.empty()) {              // a check came before it
+      p->type = std::move(type);
+      p->default_value = std::move(default_value);
+    }
+    return;
+  }
   index_[key] = params_.size();
   params_.push_back({key, std::move(type), std::move(default_value), {}, false, {}, {}});
 }

@@ -22,4 +22,5 @@ lumiflow_add_drivers(lumiflow_render_drivers lumiflow_render
   drivers/dielectric_compare.cpp
   drivers/roulette_study.cpp
   drivers/integrator_compare.cpp
+  drivers/render_vs_reference.cpp
   drivers/register.cpp)

@@ -5,9 +5,18 @@
 #   eos/        Tait equation of state
 #   boundary/   wall particles (Akinci 2012) and the wall models of the box (box_walls.h)
 #   scene/      fluid blocks to particles
+#   fluid/      what every pressure solver shares: the scene state, neighbours, density, checks
 #   wcsph/      the weakly compressible SPH solver (Becker & Teschner 2007; seed §三(三)–(六))
+#   pressure/   what the incompressible solvers share: parameters, pressure terms, the phases around the solves
+#   dfsph/      divergence-free SPH (Bender & Koschier 2015, 2017)
+#   iisph/      implicit incompressible SPH (Ihmsen et al. 2014)
 #   drivers/    lumiflow_sph_drivers: the solvers the harness runs, and their registration
 add_library(lumiflow_sph
+  fluid/fluid_state.cpp
+  pressure/pressure_solve_params.cpp
+  pressure/incompressible_phases.cpp
+  dfsph/dfsph.cpp
+  iisph/iisph.cpp
   wcsph/wcsph.cpp
   wcsph/wcsph_params.cpp)
 target_link_libraries(lumiflow_sph PUBLIC lumiflow_core)

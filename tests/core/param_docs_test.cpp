@@ -147,6 +147,21 @@ TEST(ParamDocs, AnOrdinaryReaderStillDemandsAndChecks) {
   EXPECT_THROW(b.check("dt", dt > 0, "a positive time step"), ParamError);
 }
 
+TEST(ParamDocs, ACheckBeforeTheReadKeepsTheTypeAndDefaultOfTheRead) {
+  constexpr ParamDoc kDocs[] = {{"nee", "", "next-event estimation"}};
+  ParamDocRecorder docs;
+  ParamReader r = ParamReader::for_documentation(docs);
+  r.document(kDocs);
+  r.check("nee", !r.has("nee"), "no nee (the estimator sets it)");
+  bool nee = true;
+  r.get("nee", nee);
+  const auto all = docs.params();
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].type, "bool");
+  EXPECT_EQ(all[0].default_value, "true");
+  EXPECT_EQ(all[0].constraints, std::vector<std::string>{"no nee (the estimator sets it)"});
+}
+
 TEST(ParamDocs, DisplayKeys) {
   EXPECT_EQ(ParamDocRecorder::display_key("/spacing"), "spacing");
   EXPECT_EQ(ParamDocRecorder::display_key("/camera/fov_deg"), "camera.fov_deg");

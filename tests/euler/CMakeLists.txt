@@ -1,7 +1,7 @@
 # Euler (grid smoke) suites: unit = grid pieces, the multigrid transfers against their
 # definition, hostile parameters and blow-up detection;
 # physics = analytic oracles of the Poisson solvers, the projection, advection, the full smoke
-# step and the volume rendering.
+# step, the period-2 stripes under the plate and the volume rendering.
 lumiflow_add_test_suite(lumiflow_euler_unit_tests unit
   grid_test.cpp
   multigrid_transfer_test.cpp
@@ -15,5 +15,6 @@ lumiflow_add_test_suite(lumiflow_euler_physics_tests physics
   projection_test.cpp
   advection_test.cpp
   smoke_test.cpp
+  stripes_test.cpp
   volume_render_test.cpp
   LINKS lumiflow_euler lumiflow_view)

@@ -1,11 +1,13 @@
 // MAC grid oracles: divergence (seed eq. (8)) exact for linear fields and second order for
-// smooth ones; interpolation exact for linear fields; grid bookkeeping.
+// smooth ones; interpolation exact for linear fields, the cubic third order with the period-2
+// gain of linear interpolation; the period-2 (Nyquist) energy measure; grid bookkeeping.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -13,6 +15,7 @@
 #include "euler/grid/cubic4.h"
 #include "euler/grid/loops.h"
 #include "euler/grid/mac_grid.h"
+#include "euler/grid/nyquist.h"
 
 namespace lumiflow::euler {
 namespace {
@@ -80,8 +83,8 @@ TEST(Interpolation, CubicIsMonotoneOnMonotoneData) {
   EXPECT_DOUBLE_EQ(monotone_cubic_1d(3, 5, 5, 7, 0.4), 5.0);  // flat interval stays flat
 }
 
-// The branch-free tangent clamp gives the same bits as the framework's branches, on data
-// with many equal neighbours (Δq = 0) and both signs.
+// The framework's cubic (the branch-free tangent clamp) gives the same bits as the framework's
+// branches, on data with many equal neighbours (Δq = 0) and both signs.
 TEST(Interpolation, BranchFreeCubicEqualsTheBranchyClamp) {
   auto branchy = [](double q1, double q2, double q3, double q4, double t) {
     const double dq = q3 - q2;
@@ -99,12 +102,115 @@ TEST(Interpolation, BranchFreeCubicEqualsTheBranchyClamp) {
       for (double q3 : values)
         for (double q4 : values)
           for (double t : {0.0, 0.3, 0.5, 0.999}) {
-            const double a = monotone_cubic_1d(q1, q2, q3, q4, t), b = branchy(q1, q2, q3, q4, t);
+            const double a = framework_cubic_1d(q1, q2, q3, q4, t), b = branchy(q1, q2, q3, q4, t);
             ASSERT_EQ(std::bit_cast<std::uint64_t>(a + 0.0), std::bit_cast<std::uint64_t>(b + 0.0))
                 << q1 << " " << q2 << " " << q3 << " " << q4 << " " << t;
             ++checked;
           }
   EXPECT_EQ(checked, 7 * 7 * 7 * 7 * 4);
+}
+
+// The period-2 mode q_k = (−1)^k keeps the share 1 − 2t of linear interpolation, alone (a
+// zig-zag stencil) and on a trend (the corrected cubic); the framework's cubic keeps
+// 1 − 6t² + 4t³ (alone and on monotone data), more than linear for every t in (0, ½): the
+// mode the stripes live on.
+TEST(Interpolation, CubicDampsThePeriodTwoModeAsLinearDoes) {
+  for (double t : {0.05, 0.1, 0.25, 0.4, 0.6, 0.9}) {
+    const double linear_gain = 1 - 2 * t, framework_gain = 1 - 6 * t * t + 4 * t * t * t;
+    for (double trend : {0.0, 0.05, 1.0}) {  // 0.05: still a zig-zag; 1.0: monotone data
+      const double a = 0.1, c = 0.3;
+      auto q = [&](int k) { return c + trend * k + a * (k % 2 == 0 ? 1.0 : -1.0); };
+      for (int k = 4; k < 6; ++k) {  // q2 = q(k): an even and an odd interval
+        const double sign = k % 2 == 0 ? 1.0 : -1.0, smooth = c + trend * (k + t);
+        const double gain = (monotone_cubic_1d(q(k - 1), q(k), q(k + 1), q(k + 2), t) - smooth) / (sign * a);
+        EXPECT_NEAR(gain, linear_gain, 1e-12) << "t " << t << " trend " << trend << " k " << k;
+        const double old_gain = (framework_cubic_1d(q(k - 1), q(k), q(k + 1), q(k + 2), t) - smooth) / (sign * a);
+        if (trend != 0.05) {  // (on the trended zig-zag its clamp acts on one tangent only)
+          EXPECT_NEAR(old_gain, framework_gain, 1e-12) << "t " << t << " trend " << trend << " k " << k;
+        }
+        if (t < 0.5) {
+          EXPECT_GT(old_gain, linear_gain);
+        }
+      }
+    }
+  }
+}
+
+// Max interpolation error of sin(2πx) sampled n times per period, at fractions 0.05 … 0.95.
+template <class Interp>
+double sine_interpolation_error(int n, Interp&& interp) {
+  auto q = [&](int k) { return std::sin(2 * std::numbers::pi * k / n); };
+  double e = 0.0;
+  for (int k = 0; k < n; ++k)
+    for (int s = 1; s < 20; ++s) {
+      const double t = s / 20.0;
+      e = std::max(e, std::abs(interp(q(k - 1), q(k), q(k + 1), q(k + 2), t) - std::sin(2 * std::numbers::pi * (k + t) / n)));
+    }
+  return e;
+}
+
+// The period-2 correction leaves the cubic third order and exact on quadratic data, and its
+// error on a resolved sine is smaller than the framework's (about half of it from 32 samples
+// per period).
+TEST(Interpolation, CubicIsThirdOrderAndNoLessAccurateThanTheFramework) {
+  double previous = 0.0;
+  for (int n : {16, 32, 64, 128}) {
+    const double e = sine_interpolation_error(n, monotone_cubic_1d);
+    const double framework = sine_interpolation_error(n, framework_cubic_1d);
+    std::printf("n %d: max error %.3e (framework %.3e)\n", n, e, framework);
+    EXPECT_LE(e, (n == 16 ? 0.7 : 0.6) * framework);
+    if (previous > 0 && n > 32) {
+      EXPECT_NEAR(std::log2(previous / e), 3.0, 0.25) << n;
+    }
+    previous = e;
+  }
+  auto quadratic = [](double x) { return 0.5 + 0.25 * x + 0.125 * x * x; };
+  for (double t : {0.1, 0.35, 0.8})
+    EXPECT_NEAR(monotone_cubic_1d(quadratic(1), quadratic(2), quadratic(3), quadratic(4), t), quadratic(2 + t), 1e-12);
+}
+
+// The Nyquist share of a field (nyquist.h): 1 for a period-2 field whatever its amplitude per
+// line, its exact share for a constant plus a period-2 part, 0 for a constant, next to 0 for
+// smooth fields, on cell-centred and face fields, in 2D and 3D.
+TEST(NyquistFraction, PeriodTwoFieldIsOne) {
+  Field<2> f({20, 9}, RVec<2>(0.5));
+  for (int j = 0; j < 9; ++j)
+    for (int i = 0; i < 20; ++i) f({i, j}) = (1.0 + j) * (i % 2 == 0 ? 1.0 : -1.0);
+  EXPECT_NEAR(nyquist_fraction_x(f, {0, 0}, {20, 9}), 1.0, 1e-12);
+  EXPECT_NEAR(nyquist_fraction_x(f, {3, 2}, {17, 7}), 1.0, 1e-12);  // a box starting on an odd column
+  Field<3> g({13, 4, 5}, RVec<3>{0.0, 0.5, 0.5});  // x faces of a 12 × 4 × 5 grid
+  for (std::ptrdiff_t id = 0; id < g.count(); ++id) g.data[static_cast<std::size_t>(id)] = g.coord(id)[0] % 2 ? -2.5 : 2.5;
+  EXPECT_NEAR(nyquist_fraction_x(g, {0, 0, 0}, {13, 4, 5}), 1.0, 1e-12);
+}
+
+TEST(NyquistFraction, ConstantPlusPeriodTwoGivesItsShare) {
+  const double eps = 0.05;
+  Field<2> f({24, 6}, RVec<2>(0.5));
+  for (std::ptrdiff_t id = 0; id < f.count(); ++id) f.data[static_cast<std::size_t>(id)] = 1.0 + (f.coord(id)[0] % 2 ? -eps : eps);
+  EXPECT_NEAR(nyquist_fraction_x(f, {2, 0}, {22, 6}), eps * eps / (1 + eps * eps), 1e-14);
+  for (double& v : f.data) v = 3.0;
+  EXPECT_LT(nyquist_fraction_x(f, {2, 0}, {22, 6}), 1e-28);
+  EXPECT_EQ(nyquist_fraction_x(Field<2>({24, 6}, RVec<2>(0.5)), {0, 0}, {24, 6}), 0.0);  // all zero
+  EXPECT_EQ(nyquist_fraction_x(f, {5, 0}, {5, 6}), 0.0);                                  // an empty box
+}
+
+TEST(NyquistFraction, SmoothFieldsAreNearZero) {
+  Field<2> f({26, 8}, RVec<2>(0.5));
+  Field<3> g({26, 5, 6}, RVec<3>(0.5));
+  double worst = 0.0;
+  for (double k : {0.2, 0.6, 1.0}) {  // wavelengths 31, 10 and 6 cells; plus a ramp and an offset
+    for (std::ptrdiff_t id = 0; id < f.count(); ++id) {
+      const IVec<2> c = f.coord(id);
+      f.data[static_cast<std::size_t>(id)] = 2.0 + 0.1 * c[0] + std::sin(k * c[0] + 0.3 * c[1]);
+    }
+    for (std::ptrdiff_t id = 0; id < g.count(); ++id) {
+      const IVec<3> c = g.coord(id);
+      g.data[static_cast<std::size_t>(id)] = std::cos(k * c[0] - 0.2 * c[2]) + 0.05 * c[1];
+    }
+    worst = std::max({worst, nyquist_fraction_x(f, {0, 0}, {26, 8}), nyquist_fraction_x(g, {0, 0, 0}, {26, 5, 6})});
+  }
+  std::printf("largest Nyquist share of the smooth fields: %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);
 }
 
 // The row sampler of the Euler back-trace gives sample_linear's bits, on staggered layouts,
@@ -151,7 +257,8 @@ void check_sample_linear4() {
 TEST(Interpolation, FourLaneLinearEqualsSampleLinear2D) { check_sample_linear4<2>(); }
 TEST(Interpolation, FourLaneLinearEqualsSampleLinear3D) { check_sample_linear4<3>(); }
 
-// The four-lane monotone cubic (cubic4.h) gives sample_cubic's bits in every lane, on data
+// The four-lane cubics (cubic4.h) give sample_cubic's and sample_framework_cubic's bits in
+// every lane, on data
 // with repeated values, both zeros and infinities, at positions inside, at the edges of and
 // beyond the lattice. Where the data holds NaN a lane only has to give a NaN too (which
 // operand's payload survives may differ; the solver stops at any non-finite value).
@@ -177,13 +284,20 @@ void check_sample_cubic4() {
     const CubicStencil4<Dim> st(f, x4, 1.0);
     runs += st.x_runs;  // all four lanes away from the x edges: rows loaded as runs
     const Double4 v = interpolate4(st, f.data.data());
+    const Double4 w = interpolate4<Dim, framework_cubic4>(st, f.data.data());
     for (int k = 0; k < 4; ++k) {
-      const double ref = sample_cubic(f, x[k], 1.0);
+      const double ref = sample_cubic(f, x[k], 1.0), framework = sample_framework_cubic(f, x[k], 1.0);
       if (std::isnan(ref)) {
         ASSERT_TRUE(std::isnan(v[k])) << "trial " << trial << " lane " << k;
         ++nan_lanes;
       } else {
         ASSERT_EQ(std::bit_cast<std::uint64_t>(v[k]), std::bit_cast<std::uint64_t>(ref)) << "trial " << trial << " lane " << k;
+      }
+      if (std::isnan(framework)) {
+        ASSERT_TRUE(std::isnan(w[k])) << "framework, trial " << trial << " lane " << k;
+      } else {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(w[k]), std::bit_cast<std::uint64_t>(framework))
+            << "framework, trial " << trial << " lane " << k;
       }
     }
   }

@@ -220,7 +220,7 @@ TEST(Poisson, ReportedResidualIsTheTrueResidual) {
     PoissonStats st;
     const std::vector<double> x = solve_with<2>(name, A, b, 1e-6, &st);
     EXPECT_DOUBLE_EQ(st.relative_residual, relative_residual(A, b, x)) << name;
-    if (name != "seed_jacobi") {
+    if (name != "jacobi_undamped") {
       EXPECT_LE(st.relative_residual, 1e-6) << name;
     }
     EXPECT_GT(st.iterations, 0) << name;
@@ -281,7 +281,7 @@ TEST(Poisson, MultigridIterationsStayFlat3D) {
 }
 
 // The report's loop (§3.1 "压力的计算"), transcribed with 2D arrays.
-TEST(Poisson, SeedJacobiMatchesTheReportLoop) {
+TEST(Poisson, JacobiUndampedMatchesTheReportLoop) {
   const int nx = 20, ny = 16;
   MacGrid<2> g({nx, ny}, 1.0);
   test::add_plate(g);
@@ -310,7 +310,7 @@ TEST(Poisson, SeedJacobiMatchesTheReportLoop) {
     if (maxResidual < 1e-6) break;
   }
   PoissonStats st;
-  const std::vector<double> x = solve_with<2>("seed_jacobi", A, b, 1e-6, &st);
+  const std::vector<double> x = solve_with<2>("jacobi_undamped", A, b, 1e-6, &st);
   EXPECT_EQ(st.iterations, iterations);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) EXPECT_NEAR(x[A.padded({i, j})], pressure[i][j], 1e-12);
@@ -320,7 +320,7 @@ TEST(Poisson, SameBitsForOneAndTwoThreads) {
   // Large enough (> kParallelCells) for the loops to run in parallel.
   const PoissonLevel<2> A = plate_system(320, 256);
   const std::vector<double> b = random_rhs(A, 4);
-  for (const std::string name : {"seed_jacobi", "jacobi", "sor", "cg", "mic_pcg", "mgpcg"}) {
+  for (const std::string name : {"jacobi_undamped", "jacobi", "sor", "cg", "mic_pcg", "mgpcg"}) {
     PoissonParams p;
     p.solver = name;
     p.max_iterations = 20;

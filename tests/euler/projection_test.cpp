@@ -113,7 +113,7 @@ TEST(Projection, SameBitsForOneAndTwoThreads) {
   MacGrid<2> g0({320, 256}, 0.5);  // > kParallelCells: the loops run in parallel
   test::add_plate(g0);
   test::random_velocity(g0, 4);
-  for (const std::string solver : {"seed_jacobi", "mgpcg", "sor"}) {
+  for (const std::string solver : {"jacobi_undamped", "mgpcg", "sor"}) {
     MacGrid<2> a = g0, b = g0;
     ProjectionStats sa, sb;
     {

@@ -165,7 +165,7 @@ TEST(Smoke, SkippedWorkIsExact) {
 }
 
 TEST(Smoke, SameBitsForOneAndTwoThreads) {
-  for (const std::string solver : {"mgpcg", "seed_jacobi"}) {
+  for (const std::string solver : {"mgpcg", "jacobi_undamped"}) {
     const Scene<3> sc = seed_scene<3>({40, 44, 44});  // > kParallelCells: the loops run in parallel
     SmokeParams p;
     p.projection.poisson.solver = solver;

@@ -130,5 +130,23 @@ TEST(GoldenRecord, APerturbedOutputFails) {
   EXPECT_TRUE(image_failed);
 }
 
+// A record moved by hand to another label (a renamed sweep value) fails until update rewrites it.
+TEST(GoldenRecord, ARecordOfAnotherCaseFailsAndUpdateRewritesIt) {
+  GoldenFixture f;
+  update_golden(f.e(), f.c(0), f.case_dir(0), f.golden_root, check_golden(f.e(), f.c(0), f.case_dir(0), f.golden_root));
+  const fs::path file = f.golden_root / "mc" / "power=1.json";
+  Json record = parse_json_file(file);
+  record["case"] = "power=old";
+  write_file_atomic(file, record.dump(2));
+  const GoldenReport r = check_golden(f.e(), f.c(0), f.case_dir(0), f.golden_root);
+  EXPECT_FALSE(r.pass());
+  bool named = false;
+  for (const auto& c : r.checks) named |= c.what == "record" && c.detail.find("power=old") != std::string::npos;
+  EXPECT_TRUE(named);
+  update_golden(f.e(), f.c(0), f.case_dir(0), f.golden_root, r);
+  EXPECT_EQ(parse_json_file(file)["case"], "power=1");
+  EXPECT_TRUE(check_golden(f.e(), f.c(0), f.case_dir(0), f.golden_root).pass());
+}
+
 }  // namespace
 }  // namespace lumiflow::harness

@@ -49,7 +49,7 @@ TEST(RunStore, WritesEveryOutputAndADoneMarker) {
   const Json manifest = Json::parse(read_file(d / "manifest.json"));
   EXPECT_EQ(manifest["case_id"], f.loaded[0].cases[0].id);
   EXPECT_EQ(manifest["params"]["power"], 1);
-  for (const char* key : {"spec_sha256", "build", "threads", "wall_seconds", "cpu_seconds", "seed"})
+  for (const char* key : {"spec_sha256", "build", "threads", "wall_seconds", "cpu_seconds", "rng_seed"})
     EXPECT_TRUE(manifest.contains(key)) << key;
   EXPECT_TRUE(manifest["build"].contains("git_commit"));
   EXPECT_TRUE(manifest["build"].contains("cpu_model"));

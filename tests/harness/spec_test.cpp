@@ -166,7 +166,7 @@ TEST(CaseId, StableAndSensitiveToWhatMatters) {
   s["params"]["samples"] = 5001;
   EXPECT_NE(expand_cases(load_experiment(write_spec(dir, "mc", s)), "quick", reg)[0].id, a[0].id);
   s["params"]["samples"] = 5000;
-  s["seed"] = 1;
+  s["rng_seed"] = 1;
   EXPECT_NE(expand_cases(load_experiment(write_spec(dir, "mc", s)), "quick", reg)[0].id, a[0].id);
   // Pinned: a change to the canonical form or the hash would orphan every existing run store
   // (all cases recomputed), so it must be deliberate.

@@ -3,6 +3,11 @@
 //              reduced in parallel; writes a metric, a series and a mean/variance image.
 //   test_gate: blocks while `gate_file` exists (after creating `started_file`), so a test
 //              can kill the process in the middle of a case.
+//   test_reference: a shared-artifact producer that appends a line to `counter_file` each
+//              time it runs (so a test can count its runs) and reads an optional `input`.
+//   test_consumer: needs a test_reference artifact (or, gated, a test_gate one) and adds
+//              `offset` to its value.
+//   test_flaky: a metric that differs at every run (the clock), for the repeat check.
 #pragma once
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -39,7 +44,7 @@ struct McParams {
 
 inline void run_mc(const McParams& p, harness::CaseContext& ctx) {
   auto f = [&](std::uint64_t pixel, std::int64_t i) {
-    Rng rng(ctx.seed, {pixel, static_cast<std::uint64_t>(i)});
+    Rng rng(ctx.rng_seed, {pixel, static_cast<std::uint64_t>(i)});
     return std::pow(rng.uniform(), p.power);
   };
   const double mean = deterministic_sum<double>(p.samples, [&](std::ptrdiff_t i) { return f(0, i); }) / p.samples;
@@ -81,10 +86,79 @@ inline void run_gate(const GateParams& p, harness::CaseContext& ctx) {
   ctx.out.metric("after", 2.0);
 }
 
-inline harness::SolverRegistry test_registry() {
+struct ReferenceParams {
+  int power = 2;
+  std::string counter_file;
+  std::filesystem::path input;
+  bool fail = false;  // throw after counting the run
+  int sleep_ms = 0;   // how long a run takes
+  void read(ParamReader& r) {
+    r.require("counter_file", counter_file).get("power", power).get_path("input", input).get("fail", fail);
+    r.get("sleep_ms", sleep_ms);
+    r.check("power", power >= 0, "a non-negative power");
+    r.finish();
+  }
+};
+
+inline void run_reference(const ReferenceParams& p, harness::CaseContext& ctx) {
+  std::ofstream(p.counter_file, std::ios::app) << "computed\n";
+  if (p.fail) throw std::runtime_error("the reference failed on purpose");
+  std::this_thread::sleep_for(std::chrono::milliseconds(p.sleep_ms));
+  Rng rng(ctx.rng_seed, {7});
+  ctx.out.metric("value", 1.0 / (p.power + 1) + 1e-3 * rng.uniform());
+  ctx.out.metric("input_bytes", p.input.empty() ? 0.0 : double(std::filesystem::file_size(p.input)));
+  Image img(2, 2, 1, float(p.power)), var(2, 2, 1, 0.25f);
+  ctx.out.image_with_variance("img", std::move(img), std::move(var));
+}
+
+struct ConsumerParams {
+  int power = 2;
+  double offset = 0;
+  bool gated = false, fail_reference = false;
+  int reference_sleep_ms = 0;
+  std::string counter_file, gate_file, started_file;
+  std::string input;  // the reference's input file, as the spec writes it (the artifact reads it)
+  void read(ParamReader& r) {
+    r.get("power", power).get("offset", offset).get("gated", gated).get("counter_file", counter_file);
+    r.get("fail_reference", fail_reference).get("reference_sleep_ms", reference_sleep_ms);
+    r.get("gate_file", gate_file).get("started_file", started_file).get("input", input);
+    r.finish();
+  }
+  void artifacts(harness::ArtifactNeeds& needs) const {
+    if (gated) {
+      needs.need("reference", "test_gate", {{"gate_file", gate_file}, {"started_file", started_file}}, needs.rng_seed());
+      return;
+    }
+    Json params = {{"power", power}, {"counter_file", counter_file}};
+    if (needs.case_params().contains("input")) params["input"] = needs.case_params()["input"];
+    if (fail_reference) params["fail"] = true;
+    if (reference_sleep_ms > 0) params["sleep_ms"] = reference_sleep_ms;
+    needs.need("reference", "test_reference", std::move(params), needs.rng_seed() + 1);
+  }
+};
+
+inline void run_consumer(const ConsumerParams& p, harness::CaseContext& ctx) {
+  const harness::StoredArtifact& ref = ctx.artifact("reference");
+  ctx.out.metric("value", ref.metric(p.gated ? "after" : "value") + p.offset);
+  if (!p.gated) ctx.out.metric("ref_pixel", ref.image("img").at(1, 1));
+}
+
+struct FlakyParams {
+  void read(ParamReader& r) { r.finish(); }
+};
+
+inline void run_flaky(const FlakyParams&, harness::CaseContext& ctx) {
+  ctx.out.metric("now", double(std::chrono::steady_clock::now().time_since_epoch().count()));
+}
+
+inline harness::SolverRegistry test_registry(int reference_version = 1) {
   harness::SolverRegistry r;
   r.add(harness::make_solver<McParams>("test_mc", "test", 1, "Monte Carlo test solver", run_mc));
   r.add(harness::make_solver<GateParams>("test_gate", "test", 1, "blocks on a file", run_gate));
+  r.add(harness::make_solver<ReferenceParams>("test_reference", "test", reference_version,
+                                              "an artifact producer that counts its runs", run_reference));
+  r.add(harness::make_solver<ConsumerParams>("test_consumer", "test", 1, "needs a test_reference artifact", run_consumer));
+  r.add(harness::make_solver<FlakyParams>("test_flaky", "test", 1, "a different metric at every run", run_flaky));
   return r;
 }
 

@@ -93,7 +93,7 @@ TEST(Roulette, SeedVariantIsBiasedByTheClosedFormAmount) {
   for (double stop : {0.1, 0.01}) {
     PathParams p;
     p.max_depth = 200;
-    p.roulette.kind = RouletteKind::Seed;
+    p.roulette.kind = RouletteKind::Uncompensated;
     p.roulette.stop_p = stop;
     const RunningStats st = estimate(s, kCentreRay, p, 100000);
     const double biased = le * (1 - stop) / (1 - rho * (1 - stop));
@@ -190,7 +190,7 @@ TEST(GlassSlab, SeedWhittedIgnoresFresnel) {
   // The seed sums reflected and refracted colour unweighted: the slab transmits 1.
   const Scene s = slab();
   WhittedParams p;
-  p.variant = WhittedVariant::Seed;
+  p.variant = WhittedVariant::Unweighted;
   p.t_min = 1e-6;
   Rng rng(1);
   RayCounts c;
@@ -254,7 +254,7 @@ TEST(Render, SameBitsForOneAndTwoThreads) {
     RenderSettings s;
     s.width = s.height = 40;
     const Scene* scene = &w;
-    if (which == 1) { s.whitted.variant = WhittedVariant::Seed; s.whitted.roulette.kind = RouletteKind::Seed; s.whitted.roulette.stop_p = 0.05; }
+    if (which == 1) { s.whitted.variant = WhittedVariant::Unweighted; s.whitted.roulette.kind = RouletteKind::Uncompensated; s.whitted.roulette.stop_p = 0.05; }
     if (which == 2) { s.integrator = IntegratorKind::Path; s.filter = PixelFilter::Box; s.spp = 4; s.path.roulette.kind = RouletteKind::Throughput; scene = &p; }
     RenderOutput one, two;
     { ThreadScope t(1); one = render(*scene, s, 9); }

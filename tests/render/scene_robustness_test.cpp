@@ -350,9 +350,9 @@ TEST(RenderDrivers, RouletteSettingIsReadWhole) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(rr_error("seed:1e-4"), "no error");
+  EXPECT_EQ(rr_error("uncompensated:1e-4"), "no error");
   EXPECT_EQ(rr_error("throughput:3"), "no error");
-  EXPECT_EQ(rr_error("seed:0.5abc"), "/rr");      // stod read 0.5 and ignored the rest
+  EXPECT_EQ(rr_error("uncompensated:0.5abc"), "/rr");      // stod read 0.5 and ignored the rest
   EXPECT_EQ(rr_error("fixed:nan"), "/rr");
   EXPECT_EQ(rr_error("throughput:1e10"), "/rr");  // was cast to int
   EXPECT_EQ(rr_error("throughput:2.5"), "/rr");

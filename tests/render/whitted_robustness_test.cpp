@@ -61,7 +61,7 @@ struct RecursiveWhitted {
     const Material& m = scene.materials[static_cast<std::size_t>(hit.material)];
     const bool front = dot(ray.d, hit.n) < 0.0;
     const Vec3 nf = front ? hit.n : -hit.n;
-    Vec3 c = p.variant == WhittedVariant::Seed ? seed_shade(m, ray, hit, depth, decay)
+    Vec3 c = p.variant == WhittedVariant::Unweighted ? seed_shade(m, ray, hit, depth, decay)
                                                : exact_shade(m, ray, hit, nf, front, depth, weight);
     if (m.kind == MaterialKind::Dielectric && !front && max_component(m.absorption) > 0.0)
       for (int k = 0; k < 3; ++k) c[k] *= std::exp(-m.absorption[k] * hit.t);
@@ -145,18 +145,18 @@ TEST(WhittedStack, SameBitsAsTheRecursion) {
   s.add_sphere({{60, -238, 1080}, 40}, s.add_material(mirror));
   s.prepare();
   std::vector<WhittedParams> settings(7);
-  settings[1].variant = WhittedVariant::Seed;
+  settings[1].variant = WhittedVariant::Unweighted;
   settings[2].min_weight = 0.0;
   settings[2].max_depth = 14;
-  settings[3].roulette.kind = RouletteKind::Seed;
+  settings[3].roulette.kind = RouletteKind::Uncompensated;
   settings[3].roulette.stop_p = 0.05;
   settings[4].roulette.kind = RouletteKind::Fixed;
   settings[4].roulette.q = 0.3;
   settings[4].roulette.min_depth = 1;
   settings[5].roulette.kind = RouletteKind::Throughput;
   settings[5].roulette.min_depth = 1;
-  settings[6].variant = WhittedVariant::Seed;
-  settings[6].roulette.kind = RouletteKind::Seed;
+  settings[6].variant = WhittedVariant::Unweighted;
+  settings[6].roulette.kind = RouletteKind::Uncompensated;
   settings[6].roulette.stop_p = 0.02;
   const Camera cam(s.camera);
   const int n = 40;
@@ -276,7 +276,7 @@ TEST(RenderLimits, WhittedTreeThatCanGrowExponentiallyIsRefused) {
   EXPECT_EQ(tree_error(glass, R"({"max_depth": 20, "min_weight": 0})").message(), "no error");
   EXPECT_EQ(tree_error(glass, R"({"max_depth": 10000, "min_weight": 1e-6})").message(), "no error");
   EXPECT_EQ(tree_error(glass, R"({"max_depth": 50})").message(), "no error");  // the shipped setting
-  EXPECT_EQ(tree_error(glass, R"({"max_depth": 300, "min_weight": 0, "whitted_variant": "seed"})").message(),
+  EXPECT_EQ(tree_error(glass, R"({"max_depth": 300, "min_weight": 0, "whitted_variant": "unweighted"})").message(),
             "no error");  // the seed's decay cut-off bounds its depth
   EXPECT_EQ(tree_error(plain, R"({"max_depth": 10000, "min_weight": 0})").message(), "no error");  // one branch a hit
   for (Material& m : glass.materials)

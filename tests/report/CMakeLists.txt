@@ -8,3 +8,7 @@ add_test(NAME report.index_html
 # After the golden tests (which compute the same cases), alone.
 get_property(golden_tests GLOBAL PROPERTY LUMIFLOW_GOLDEN_TESTS)
 set_tests_properties(report.index_html PROPERTIES LABELS "golden" RUN_SERIAL TRUE DEPENDS "${golden_tests}")
+
+# The cost–accuracy helpers of the report (Pareto front, cheapest setting per error bound).
+add_test(NAME report.cost_accuracy COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cost_accuracy_test.py)
+set_tests_properties(report.cost_accuracy PROPERTIES LABELS "unit")

@@ -91,10 +91,10 @@ TEST(WcsphIntegrate, TheThrownBlockHitsTheWalls) {
 // A blow-up (the seed's 3D constants in 2D) is the same error in both loops.
 TEST(WcsphIntegrate, SameBlowUpInBothLoops) {
   WcsphParams p;
-  p.kernel_constants = KernelConstants::Seed3D;
+  p.kernel_constants = KernelConstants::ThreeDInTwoD;
   p.jitter = 1.0;
   p.blocks = {{{-0.2, -0.2}, {0.2, 0.2}, {0.0, 0.0}}};
-  expect_same<2>(p, 400, "seed3d");
+  expect_same<2>(p, 400, "3d_in_2d");
   EXPECT_TRUE(run<2>(p, Wcsph<2>::IntegrateLoop::Passes, 400).blowup.has_value());
 }
 

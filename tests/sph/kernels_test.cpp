@@ -149,18 +149,18 @@ TEST(Kernels, DerivativesEqualFiniteDifferences3D) { check_finite_differences<3>
 // the normalised ones; only its 2D viscosity Laplacian differs.
 TEST(Kernels, SeedConstantsAgainstTheReport) {
   const double h = 0.04, pi = std::numbers::pi, r = 0.013;
-  const Kernel<2> p6(KernelKind::Poly6, h, KernelConstants::Seed);
+  const Kernel<2> p6(KernelKind::Poly6, h, KernelConstants::Laplacian30);
   EXPECT_DOUBLE_EQ(p6.value(r), 4 / (pi * std::pow(h, 8)) * std::pow(h * h - r * r, 3));                  // (18)
   EXPECT_DOUBLE_EQ(p6.derivative(r), -24 * r / (pi * std::pow(h, 8)) * std::pow(h * h - r * r, 2));       // (21)
-  const Kernel<2> v2s(KernelKind::Viscosity, h, KernelConstants::Seed);
+  const Kernel<2> v2s(KernelKind::Viscosity, h, KernelConstants::Laplacian30);
   EXPECT_DOUBLE_EQ(v2s.laplacian(r), 30 / (pi * std::pow(h, 5)) * (h - r));                              // seed §三(三)6
   EXPECT_DOUBLE_EQ(Kernel<2>(KernelKind::Viscosity, h).laplacian(r), 40 / (pi * std::pow(h, 5)) * (h - r));
-  const Kernel<3> p3(KernelKind::Poly6, h, KernelConstants::Seed);
+  const Kernel<3> p3(KernelKind::Poly6, h, KernelConstants::Laplacian30);
   EXPECT_DOUBLE_EQ(p3.value(r), 315 / (64 * pi * h * h * h) * std::pow(1 - r * r / (h * h), 3));         // (23)
   EXPECT_DOUBLE_EQ(p3.derivative(r), -945 * r / (32 * pi * std::pow(h, 5)) * std::pow(1 - r * r / (h * h), 2));  // (26)
-  EXPECT_DOUBLE_EQ(Kernel<3>(KernelKind::Spiky, h, KernelConstants::Seed).derivative(r),
+  EXPECT_DOUBLE_EQ(Kernel<3>(KernelKind::Spiky, h, KernelConstants::Laplacian30).derivative(r),
                    -45 / (pi * std::pow(h, 4)) * std::pow(1 - r / h, 2));                                  // (24)
-  EXPECT_DOUBLE_EQ(Kernel<3>(KernelKind::Viscosity, h, KernelConstants::Seed).laplacian(r),
+  EXPECT_DOUBLE_EQ(Kernel<3>(KernelKind::Viscosity, h, KernelConstants::Laplacian30).laplacian(r),
                    45 / (pi * std::pow(h, 6)) * (h - r));                                                  // (25)
 }
 
@@ -174,7 +174,7 @@ TEST(Kernels, SeedConstantsAgainstTheReport) {
 //      40/(πh⁵) and 3 with 30/(πh⁵).
 TEST(Kernels, TwoDViscosityLaplacianConstantIsFortyNotThirty) {
   const double h = 0.04;
-  const Kernel<2> exact(KernelKind::Viscosity, h), seed(KernelKind::Viscosity, h, KernelConstants::Seed);
+  const Kernel<2> exact(KernelKind::Viscosity, h), seed(KernelKind::Viscosity, h, KernelConstants::Laplacian30);
   EXPECT_NEAR(radial_integral<2>([&](double r) { return exact.value(r); }, h), 1.0, 2e-5);       // (a)
   EXPECT_NEAR(radial_integral<2>([&](double r) { return seed.value(r); }, h), 0.75, 2e-5);
   auto moment = [&](const Kernel<2>& w) { return radial_integral<2>([&](double r) { return r * r * w.laplacian(r); }, h); };
@@ -201,7 +201,7 @@ TEST(Kernels, TwoDViscosityLaplacianConstantIsFortyNotThirty) {
 
 TEST(Kernels, ThreeDConstantsInTwoDOverestimateDensity) {
   const double h = 0.04;
-  const Kernel<2> right(KernelKind::Poly6, h), wrong(KernelKind::Poly6, h, KernelConstants::Seed3D);
+  const Kernel<2> right(KernelKind::Poly6, h), wrong(KernelKind::Poly6, h, KernelConstants::ThreeDInTwoD);
   const double ratio = wrong.value(0.0) / right.value(0.0);
   EXPECT_NEAR(ratio, 315.0 / (64.0 * 4.0 * h), 1e-9);  // = 30.8 at h = 0.04
   EXPECT_GT(ratio, 30.0);

@@ -96,7 +96,7 @@ TEST(Wcsph, MomentumConservedToRoundOff) {
     EXPECT_LT(length(d2), 1e-13) << kernel_name(k);
     EXPECT_LT(length(d3), 1e-13) << kernel_name(k);
   }
-  const Vec2 seed = momentum_drift<2>(ViscosityForm::Seed, KernelKind::Spiky);
+  const Vec2 seed = momentum_drift<2>(ViscosityForm::Massless, KernelKind::Spiky);
   std::printf("relative momentum drift, seed viscosity form: %.3e\n", length(seed));
   EXPECT_GT(length(seed), 1e-9);
 }
@@ -196,7 +196,7 @@ TEST(Wcsph, RenumberingKeepsThreadBitsAndPhysics) {
 // too high, the Tait pressure (ρ/ρ0)^7 explodes, and the run must stop with a BlowUpError.
 TEST(Wcsph, ThreeDConstantsInTwoDBlowUpAndAreDetected) {
   WcsphParams p = small_block_2d();
-  p.kernel_constants = KernelConstants::Seed3D;
+  p.kernel_constants = KernelConstants::ThreeDInTwoD;
   p.jitter = 1.0;  // the framework's jitter
   Wcsph<2> s(p, 0);
   try {

@@ -1,14 +1,12 @@
 // Advection of grid quantities through a MAC velocity field (seed report §3.1 "平流",
 // semi-Lagrangian: the value at x is the old value at the departure point x − u Δt).
 //
-// Parameters (AdvectionParams, defaults):
-//   scheme     "semi_lagrangian"  or "maccormack": Selle et al. 2008, "An unconditionally
-//              stable MacCormack method"; φ̂ = A(φ), φ̃ = A⁻(φ̂) (reverse time),
-//              φ' = φ̂ + (φ − φ̃)/2, clamped to the range of the forward stencil (reverting to
-//              φ̂ outside it); second order in space and time with the rk2 back-trace
-//              or "bfecc": Kim et al. 2005, "FlowFixer: using BFECC for fluid simulation";
-//              φ̂ = A(φ), φ̃ = A⁻(φ̂), φ' = A(φ + (φ − φ̃)/2), with the same clamp
-//   backtrace  "euler"  x − Δt u(x), as the seed; or "rk2": midpoint, x − Δt u(x − ½Δt u(x))
+// Parameters: kAdvectionDocs below (types and defaults: docs/parameters.md). The schemes:
+// maccormack, Selle et al. 2008, "An unconditionally stable MacCormack method": φ̂ = A(φ),
+// φ̃ = A⁻(φ̂) (reverse time), φ' = φ̂ + (φ − φ̃)/2, clamped to the range of the forward stencil
+// (reverting to φ̂ outside it), second order in space and time with the rk2 back-trace; bfecc,
+// Kim et al. 2005, "FlowFixer: using BFECC for fluid simulation": φ̂ = A(φ), φ̃ = A⁻(φ̂),
+// φ' = A(φ + (φ − φ̃)/2), with the same clamp.
 // Departure points are clamped to the domain box [0, n h] (the framework clamps to (n−1)h on
 // every axis, a quirk that is not copied).
 #pragma once
@@ -21,6 +19,11 @@
 
 namespace lumiflow::euler {
 
+inline constexpr ParamDoc kAdvectionDocs[] = {
+    {"scheme", "", "semi_lagrangian (the seed's), maccormack or bfecc"},
+    {"backtrace", "", "euler: x − Δt u(x), as the seed; rk2: the midpoint x − Δt u(x − ½Δt u(x))"},
+};
+
 enum class AdvectionScheme { SemiLagrangian, MacCormack, Bfecc };
 enum class Backtrace { Euler, Rk2 };
 
@@ -29,6 +32,7 @@ struct AdvectionParams {
   Backtrace backtrace = Backtrace::Euler;
 
   void read(ParamReader& r) {
+    r.document(kAdvectionDocs);
     r.get_enum("scheme", scheme, {{"semi_lagrangian", AdvectionScheme::SemiLagrangian},
                                   {"maccormack", AdvectionScheme::MacCormack},
                                   {"bfecc", AdvectionScheme::Bfecc}});
@@ -125,6 +129,9 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
         }
         if (interp == Interpolation::Linear) {
           for (int k = 0; k < count; ++k) store4(out[k] + id, sample_linear4(layout, in[k], from, inv_h));
+        } else if (interp == Interpolation::FrameworkCubic) {
+          const CubicStencil4<Dim> st(layout, from, inv_h);
+          for (int k = 0; k < count; ++k) store4(out[k] + id, interpolate4<Dim, framework_cubic4>(st, in[k]));
         } else {
           const CubicStencil4<Dim> st(layout, from, inv_h);
           for (int k = 0; k < count; ++k) store4(out[k] + id, interpolate4(st, in[k]));
@@ -149,6 +156,9 @@ void advect_semi_lagrangian(const MacGrid<Dim>& vel, const Field<Dim>* const* sr
       if (interp == Interpolation::Linear) {
         const LinearStencil<Dim> st(layout, from, inv_h);
         for (int k = 0; k < count; ++k) out[k][id] = interpolate(st, in[k]);
+      } else if (interp == Interpolation::FrameworkCubic) {
+        const CubicStencil<Dim> st(layout, from, inv_h);
+        for (int k = 0; k < count; ++k) out[k][id] = interpolate<Dim, framework_cubic_1d>(st, in[k]);
       } else {
         const CubicStencil<Dim> st(layout, from, inv_h);
         for (int k = 0; k < count; ++k) out[k][id] = interpolate(st, in[k]);

@@ -3,15 +3,7 @@
 // `warmup_steps` steps with mgpcg; the divergence of the velocity before the next projection
 // gives the right-hand side b (made compatible), and every solver solves A p = b from p = 0.
 //
-// Parameters (defaults):
-//   dim             2
-//   sizes           [64, 128, 256]  cells per axis in 2D (n × n)
-//   sizes_3d        [32, 64]        cells per axis in 3D (n × n × n)
-//   solvers         ["seed_jacobi", "sor", "cg", "mic_pcg", "mgpcg"]
-//   tolerance       1e-6        ‖r‖/‖b‖ target
-//   max_iterations  5000        cap for every solver except seed_jacobi (which stops at 50); ≤ 1e6
-//   warmup_steps    20          ≤ 100000
-// The sizes of the run's dimension and the solvers must be non-empty lists of distinct entries.
+// Parameters: kScalingDocs below (types, defaults, bounds: docs/parameters.md).
 //
 // Outputs: series residual_<n>_<solver> (iteration, relative_residual): deterministic;
 // metrics iterations_<n>_<solver>, residual_<n>_<solver>, and over all sizes
@@ -31,16 +23,27 @@
 namespace lumiflow::euler {
 namespace {
 
+constexpr ParamDoc kScalingDocs[] = {
+    {"dim", "", "2 or 3: which of the seed's scenes, and which size list"},
+    {"sizes", "cells", "2D: cells per axis (n × n), one system per size"},
+    {"sizes_3d", "cells", "3D: cells per axis (n × n × n)"},
+    {"solvers", "", "the Poisson solvers to compare (names of the solver table, projection/poisson_solver.h)"},
+    {"tolerance", "", "the relative residual ‖r‖/‖b‖ every solver iterates to"},
+    {"max_iterations", "", "cap for every solver except jacobi_undamped (which stops at 50)"},
+    {"warmup_steps", "", "smoke steps (with mgpcg) before the system is taken, so that b is a real divergence"},
+};
+
 struct ScalingParams {
   int dim = 2;
   std::vector<int> sizes = {64, 128, 256};
   std::vector<int> sizes_3d = {32, 64};
-  std::vector<std::string> solvers = {"seed_jacobi", "sor", "cg", "mic_pcg", "mgpcg"};
+  std::vector<std::string> solvers = {"jacobi_undamped", "sor", "cg", "mic_pcg", "mgpcg"};
   double tolerance = 1e-6;
   int max_iterations = 5000;
   int warmup_steps = 20;
 
   void read(ParamReader& r) {
+    r.document(kScalingDocs);
     r.get("dim", dim).get("sizes", sizes).get("sizes_3d", sizes_3d).get("solvers", solvers).get("tolerance", tolerance);
     r.get_in("max_iterations", max_iterations, 1, 1000000).get_in("warmup_steps", warmup_steps, 1, 100000);
     r.check("dim", dim == 2 || dim == 3, "2 or 3");
@@ -112,7 +115,7 @@ void run_size(const ScalingParams& p, int n, harness::CaseContext& ctx, Summary&
     PoissonParams pp;
     pp.solver = name;
     pp.tolerance = p.tolerance;
-    pp.max_iterations = name == "seed_jacobi" ? 0 : p.max_iterations;
+    pp.max_iterations = name == "jacobi_undamped" ? 0 : p.max_iterations;
     const std::string key = std::to_string(n) + "_" + name;
     Series series({"iteration", "relative_residual"});
     series.add_row({0.0, 1.0});
@@ -159,7 +162,7 @@ void run_scaling(const ScalingParams& p, harness::CaseContext& ctx) {
 
 harness::SolverInfo poisson_scaling_solver_info() {
   return harness::make_solver<ScalingParams>(
-      "euler_poisson_scaling", "euler", 2,
+      "euler_poisson_scaling", "euler", 3,
       "Time-to-residual of the pressure Poisson solvers on the seed's smoke scenes at several grid sizes", run_scaling);
 }
 

@@ -1,27 +1,17 @@
 // Solver "euler_smoke": runs a smoke scene (smoke/smoke_solver.h) and records what the seed's
 // Fig. 4 / Fig. 5 show, plus the numbers behind them.
 //
-// Parameters (defaults):
-//   scene          (required) scene file, experiments/scenes/euler/*.json (smoke/scene.h)
-//   steps          200     time steps (at most kMaxSteps)
-//   frames         []      steps (1..steps) at which to write images and frame metrics; the
-//                          last step is always a frame, a step listed twice is one frame (at
-//                          most kMaxFrames)
-//   thread_counts  []      if given (e.g. [1, 2]; at most 16): the whole run is repeated with each OpenMP
-//                          thread count; per-phase timings for each go to the timings, and the
-//                          metric identical_bits says whether all runs gave the same bits
-//   volume_render  true    3D: images volume_f, an emission–absorption ray march of the density
-//                          through the renderer's pinhole camera (experiments/volume_render.h)
-//   camera         3D: that camera, {position, look_at, up, fov_deg, width, height} as in the
-//                  render scenes (view::read_camera, NRenderer semantics) in the grid's
-//                  coordinates (cell c spans [c·h, (c+1)·h], z up); absent keys keep the
-//                  default: the whole grid box seen from azimuth 35° (from −x towards −y),
-//                  20° above the horizontal, up (0, 0, 1), fov 40°, 256×256
-//   every SmokeParams key (dt, air_density, ambient_temperature, alpha, beta, advection,
-//   scalar_interpolation, restrict_scalars, max_speed, projection) with its default
+// Parameters: kSmokeDriverDocs below and every SmokeParams key (smoke/smoke_solver.h) with its
+// default; `lumiflow list --solvers --params` gives their types, defaults and bounds. The 3D
+// camera, absent, sees the whole grid box from azimuth 35° (from −x towards −y), 20° above the
+// horizontal, up (0, 0, 1), fov 40°, 256×256, in the grid's coordinates (cell c spans
+// [c·h, (c+1)·h], z up).
 //
 // Outputs: series `steps` (step, time, mass, kinetic_energy, max_div_before, max_div_after,
-// mean_div_removed, iterations, relative_residual); metrics per frame f: mass_f,
+// mean_div_removed, iterations, relative_residual, and in a scene with solids the period-2
+// stripe measure of smoke/stripes.h: stripe_density, stripe_u, stripe_v[, stripe_w], the
+// Nyquist share in x of each field in the layer under the first solid box, and its largest
+// value over the run as metrics max_stripe_density, max_stripe_u, ...); metrics per frame f: mass_f,
 // kinetic_energy_f, max_div_f, iterations_f; summary metrics; images density_f (2D, RGB,
 // solids green as the framework's renderer) or slice_x_f, slice_y_f, volume_f (3D; the cube
 // green and Lambert-shaded, the grid box's edges grey), and a
@@ -31,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,12 +32,24 @@
 #include "euler/drivers/scene_file.h"
 #include "view/volume_render.h"
 #include "euler/smoke/smoke_solver.h"
+#include "euler/smoke/stripes.h"
 #include "view/camera_json.h"
 
 namespace lumiflow::euler {
 
 using namespace lumiflow::view;  // the renders of solvers/view
 namespace {
+
+constexpr ParamDoc kSmokeDriverDocs[] = {
+    {"scene", "", "the scene file, experiments/scenes/euler/*.json (smoke/scene.h)"},
+    {"steps", "", "time steps"},
+    {"frames", "", "steps (1..steps) at which images and frame metrics are written; the last step always is"},
+    {"thread_counts", "", "if given (e.g. [1, 2]): the whole run repeated with each OpenMP thread count; metric "
+                          "identical_bits says whether all gave the same bits"},
+    {"volume_render", "", "3D: also write volume_f, an emission–absorption ray march of the density"},
+    {"camera", "", "3D: the volume render's camera, as in the render scenes (view/camera_json.h); absent keys "
+                   "keep the default, the whole grid box from azimuth 35° and 20° above, fov 40°, 256×256"},
+};
 
 struct SmokeDriverParams {
   std::filesystem::path scene;
@@ -61,11 +64,15 @@ struct SmokeDriverParams {
   SmokeParams smoke;
 
   void read(ParamReader& r) {
+    r.document(kSmokeDriverDocs);
     r.require_path("scene", scene);
-    const SceneFile file(scene, r);
-    dim = file.dim();
-    scene2 = file.scene2();
-    scene3 = file.scene3();
+    std::optional<SceneFile> file;  // none when documenting: the keys' defaults only
+    if (!r.documenting()) {
+      file.emplace(scene, r);
+      dim = file->dim();
+      scene2 = file->scene2();
+      scene3 = file->scene3();
+    }
     if (dim == 3) volume.camera = default_volume_camera(scene3.size, scene3.cell_size);
     r.get_in("steps", steps, 1, kMaxSteps).get("frames", frames).get("thread_counts", thread_counts);
     r.get("volume_render", volume_render);
@@ -73,15 +80,16 @@ struct SmokeDriverParams {
     for (int f : frames) r.check("frames", f >= 1 && f <= steps, "steps between 1 and `steps`");
     r.check("thread_counts", thread_counts.size() <= 16, "at most 16 thread counts (each repeats the whole run)");
     for (int t : thread_counts) r.check("thread_counts", t >= 1 && t <= 64, "thread counts from 1 to 64");
-    if (r.has("camera")) view::read_camera(r.child("camera"), volume.camera);
+    if (r.has("camera") || r.documenting()) view::read_camera(r.child("camera"), volume.camera);
     smoke.read(r);
     r.finish();
-    dispatch_dim(dim, [&]<int Dim>() { check_sources<Dim>(file.reader()); });
+    if (!file) return;
+    dispatch_dim(dim, [&]<int Dim>() { check_sources<Dim>(file->reader()); });
     // Each frame once, in order, and the last step always.
     if (std::find(frames.begin(), frames.end(), steps) == frames.end()) frames.push_back(steps);
     std::sort(frames.begin(), frames.end());
     frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
-    dispatch_dim(dim, [&]<int Dim>() { estimate_memory<Dim>(file.reader(), r); });
+    dispatch_dim(dim, [&]<int Dim>() { estimate_memory<Dim>(file->reader(), r); });
   }
 
   template <int Dim>
@@ -105,7 +113,7 @@ struct SmokeDriverParams {
 
   // The solver and the final fields each run keeps (under the scene's "size"), the images of
   // the frames (float RGB, kept until the case ends) and the per-step series rows (a std::vector
-  // of 9 doubles each).
+  // of 9 doubles each, 10 + Dim with the stripe measure).
   template <int Dim>
   void estimate_memory(const ParamReader& scene_reader, const ParamReader& r) const {
     const Scene<Dim>& sc = scene_of<Dim>();
@@ -126,7 +134,7 @@ struct SmokeDriverParams {
     }
     r.estimate_memory("frames", 12 * frame_pixels * static_cast<double>(frames.size()) + 4 * final_pixels,
                       "for the images of " + std::to_string(frames.size()) + " frames");
-    r.estimate_memory("steps", (40.0 + 9 * 8) * steps, "for the per-step series");
+    r.estimate_memory("steps", (40.0 + (9 + 1 + Dim) * 8) * steps, "for the per-step series");
   }
 };
 
@@ -179,8 +187,18 @@ struct RunResult {
 template <int Dim>
 RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, harness::CaseContext& ctx, bool record) {
   SmokeSolver<Dim> solver(scene, p.smoke);
-  Series series({"step", "time", "mass", "kinetic_energy", "max_div_before", "max_div_after", "mean_div_removed",
-                 "iterations", "relative_residual"});
+  std::vector<std::string> columns = {"step", "time", "mass", "kinetic_energy", "max_div_before", "max_div_after",
+                                      "mean_div_removed", "iterations", "relative_residual"};
+  // The period-2 stripe measure (smoke/stripes.h), in scenes with solids.
+  const bool stripes = !scene.solids.empty();
+  const SampleBox<Dim> layer = stripe_layer(scene);
+  static const char* const axis_names[3] = {"u", "v", "w"};
+  std::vector<std::string> stripe_names = {"density"};
+  for (int a = 0; a < Dim; ++a) stripe_names.push_back(axis_names[a]);
+  std::vector<double> max_stripe(stripe_names.size(), 0.0);
+  if (stripes)
+    for (const std::string& n : stripe_names) columns.push_back("stripe_" + n);
+  Series series(columns);
   double sum_it = 0, worst_res = 0, worst_div = 0;
   int max_it = 0;
   std::size_t next_frame = 0;
@@ -194,9 +212,18 @@ RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, har
     worst_res = std::max(worst_res, pr.poisson.relative_residual);
     worst_div = std::max(worst_div, pr.max_divergence_after);
     if (record) {
-      series.add_row({double(s), s * p.smoke.dt, g.smoke_mass(), g.kinetic_energy(), pr.max_divergence_before,
-                      pr.max_divergence_after, pr.mean_divergence, double(pr.poisson.iterations),
-                      pr.poisson.relative_residual});
+      std::vector<double> row = {double(s), s * p.smoke.dt, g.smoke_mass(), g.kinetic_energy(), pr.max_divergence_before,
+                                 pr.max_divergence_after, pr.mean_divergence, double(pr.poisson.iterations),
+                                 pr.poisson.relative_residual};
+      if (stripes) {
+        const StripeEnergy<Dim> e = stripe_energy(g, layer);
+        for (std::size_t k = 0; k < stripe_names.size(); ++k) {
+          const double v = k == 0 ? e.density : e.velocity[k - 1];
+          row.push_back(v);
+          max_stripe[k] = std::max(max_stripe[k], v);
+        }
+      }
+      series.add_row(std::move(row));
       if (next_frame < p.frames.size() && p.frames[next_frame] == s) {
         const std::string f = std::to_string(s);
         ctx.out.metric("mass_" + f, g.smoke_mass());
@@ -229,6 +256,8 @@ RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, har
     ctx.out.metric("worst_max_div", worst_div);
     ctx.out.metric("final_mass", g.smoke_mass());
     ctx.out.metric("final_kinetic_energy", g.kinetic_energy());
+    if (stripes)
+      for (std::size_t k = 0; k < stripe_names.size(); ++k) ctx.out.metric("max_stripe_" + stripe_names[k], max_stripe[k]);
     if constexpr (Dim == 2) {
       ctx.out.image("density_final", density_image_2d(g, 1));
     } else {
@@ -268,7 +297,7 @@ void run_smoke(const SmokeDriverParams& p, harness::CaseContext& ctx) {
 
 harness::SolverInfo smoke_solver_info() {
   return harness::make_solver<SmokeDriverParams>(
-      "euler_smoke", "euler", 3,
+      "euler_smoke", "euler", 4,
       "Grid smoke (MAC grid, semi-Lagrangian advection, Boussinesq buoyancy, projection) on a 2D or 3D scene",
       run_smoke);
 }

@@ -1,4 +1,4 @@
-// The framework's tensor-product monotone cubic (interpolation.h) at four positions at once,
+// The tensor-product monotone cubic (interpolation.h) at four positions at once,
 // in four double lanes, for the Euler back-trace of the smoke's density and temperature.
 //
 // As in linear4.h the arithmetic runs in the lanes; each stencil row of a lane (four
@@ -16,8 +16,8 @@
 
 namespace lumiflow::euler {
 
-// monotone_cubic_1d lane by lane.
-[[gnu::always_inline]] inline Double4 monotone_cubic4(Double4 q1, Double4 q2, Double4 q3, Double4 q4, Double4 t) {
+// framework_cubic_1d lane by lane.
+[[gnu::always_inline]] inline Double4 framework_cubic4(Double4 q1, Double4 q2, Double4 q3, Double4 q4, Double4 t) {
   const Double4 zero = splat4(0.0), inf = splat4(std::numeric_limits<double>::infinity());
   const Double4 dq = q3 - q2;
   const Double4 lo = dq < zero ? -inf : zero, hi = dq > zero ? inf : zero;
@@ -31,6 +31,22 @@ namespace lumiflow::euler {
   const Double4 a3 = d1 + d2 - splat4(2.0) * dq;
   const Double4 a2 = splat4(3.0) * dq - splat4(2.0) * d1 - d2;
   return ((a3 * t + a2) * t + d1) * t + q2;
+}
+
+// monotone_cubic_1d lane by lane (the masks are the scalar code's bools; && and || on them
+// are & and |, which evaluate both sides: the same values, as nothing there has side effects).
+[[gnu::always_inline]] inline Double4 monotone_cubic4(Double4 q1, Double4 q2, Double4 q3, Double4 q4, Double4 t) {
+  const Double4 zero = splat4(0.0), one = splat4(1.0), two = splat4(2.0);
+  const Double4 cubic = framework_cubic4(q1, q2, q3, q4, t);
+  const Double4 period2 = splat4(0.125) * ((q4 - q1) + splat4(3.0) * (q2 - q3));
+  const Double4 corrected = cubic - two * t * (one - t) * (one - two * t) * period2;
+  const Double4 lo = q3 < q2 ? q3 : q2, hi = q2 < q3 ? q3 : q2;  // std::min(q2, q3), std::max(q2, q3)
+  const Long4 inside = (cubic >= lo) & (cubic <= hi);
+  const Double4 low_clamped = corrected < lo ? lo : corrected;
+  const Double4 kept = inside ? (hi < low_clamped ? hi : low_clamped) : corrected;
+  const Double4 e1 = q2 - q1, dq = q3 - q2, e3 = q4 - q3;
+  const Long4 zigzag = ((e1 > zero) & (dq < zero) & (e3 > zero)) | ((e1 < zero) & (dq > zero) & (e3 < zero));
+  return zigzag ? q2 + t * dq : kept;
 }
 
 // out[j][k] = in[k][j]: four runs of four samples into one register per run position.
@@ -72,8 +88,11 @@ struct CubicStencil4 {
   }
 };
 
-// interpolate(CubicStencil, data) in every lane.
-template <int Dim>
+using Cubic1d4 = Double4 (*)(Double4, Double4, Double4, Double4, Double4);
+
+// interpolate<Dim, Cubic>(CubicStencil, data) in every lane, with the lane copy of the 1D cubic
+// (monotone_cubic4 for monotone_cubic_1d, framework_cubic4 for framework_cubic_1d).
+template <int Dim, Cubic1d4 Cubic = monotone_cubic4>
 [[gnu::always_inline]] inline Double4 interpolate4(const CubicStencil4<Dim>& st, const double* d) {
   // The x-cubic of the row whose other offsets sum to `o` (per lane).
   auto row = [&](const Long4& o) {
@@ -88,20 +107,20 @@ template <int Dim>
         q[j] = Double4{d[at[0]], d[at[1]], d[at[2]], d[at[3]]};
       }
     }
-    return monotone_cubic4(q[0], q[1], q[2], q[3], st.t[0]);
+    return Cubic(q[0], q[1], q[2], q[3], st.t[0]);
   };
   if constexpr (Dim == 2) {
     Double4 q[4];
     for (int k = 0; k < 4; ++k) q[k] = row(st.off[1][k]);
-    return monotone_cubic4(q[0], q[1], q[2], q[3], st.t[1]);
+    return Cubic(q[0], q[1], q[2], q[3], st.t[1]);
   } else {
     Double4 r[4];
     for (int m = 0; m < 4; ++m) {
       Double4 q[4];
       for (int k = 0; k < 4; ++k) q[k] = row(st.off[1][k] + st.off[2][m]);
-      r[m] = monotone_cubic4(q[0], q[1], q[2], q[3], st.t[1]);
+      r[m] = Cubic(q[0], q[1], q[2], q[3], st.t[1]);
     }
-    return monotone_cubic4(r[0], r[1], r[2], r[3], st.t[2]);
+    return Cubic(r[0], r[1], r[2], r[3], st.t[2]);
   }
 }
 

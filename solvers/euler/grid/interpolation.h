@@ -1,5 +1,6 @@
 // Sampling a Field at a world position: (bi/tri)linear, and the framework's tensor-product
-// monotone cubic Hermite (docs/seed.md#fluid-mac-grid, CubicGridData::interpolate).
+// monotone cubic Hermite (docs/seed.md#fluid-mac-grid, CubicGridData::interpolate) with its
+// period-2 response damped as linear interpolation damps it (monotone_cubic_1d).
 //
 // Out-of-range positions are clamped to the sample lattice (constant extrapolation), which
 // is what the framework's index clamping does on the tangential axes.
@@ -13,7 +14,9 @@
 
 namespace lumiflow::euler {
 
-enum class Interpolation { Linear, MonotoneCubic };
+// MonotoneCubic: monotone_cubic_1d per axis; FrameworkCubic: the framework's unmodified
+// framework_cubic_1d, which keeps the period-2 mode (kept to reproduce and measure it).
+enum class Interpolation { Linear, MonotoneCubic, FrameworkCubic };
 
 // Continuous lattice coordinate of `x` along `axis`, clamped to [0, size-1]; returns the
 // base index (≤ size-2 when size ≥ 2) and the fraction in [0, 1].
@@ -192,16 +195,16 @@ class RowLinearSampler {
   unsigned on_lattice_ = 0;  // bit a: the row's fraction on axis a is 0
 };
 
-// 1D monotone cubic Hermite on q1..q4 at fraction t between q2 and q3. The tangents
-// (q3-q1)/2 and (q4-q2)/2 are clamped to the sign of Δq = q3-q2 (zero when Δq = 0), as the
-// framework does. (The framework's `else if (deltaq < 0.0001)` quirk, which also treats
-// small positive Δq as negative, is not copied.)
-//
+// The framework's 1D monotone cubic Hermite on q1..q4 at fraction t between q2 and q3. The
+// tangents (q3-q1)/2 and (q4-q2)/2 are clamped to the sign of Δq = q3-q2 (zero when Δq = 0), as
+// the framework does. (The framework's `else if (deltaq < 0.0001)` quirk, which also treats
+// small positive Δq as negative, is not copied.) monotone_cubic_1d below is this interpolant
+// with its period-2 response made that of linear interpolation.
 //
 // The clamp is written branch-free, as a clamp of both tangents to [lo, hi] = [0, ∞) for
 // Δq > 0, (−∞, 0] for Δq < 0 and [0, 0] otherwise (the same values as the branches): the signs
 // in smoke are data-dependent, and branches here mispredicted on a large share of samples.
-inline double monotone_cubic_1d(double q1, double q2, double q3, double q4, double t) {
+inline double framework_cubic_1d(double q1, double q2, double q3, double q4, double t) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double dq = q3 - q2;
   const double lo = dq < 0 ? -inf : 0.0, hi = dq > 0 ? inf : 0.0;
@@ -210,6 +213,38 @@ inline double monotone_cubic_1d(double q1, double q2, double q3, double q4, doub
   const double a3 = d1 + d2 - 2.0 * dq;
   const double a2 = 3.0 * dq - 2.0 * d1 - d2;
   return ((a3 * t + a2) * t + d1) * t + q2;
+}
+
+// The monotone cubic used for density and temperature: framework_cubic_1d with the period-2
+// (Nyquist) mode of the samples damped as linear interpolation damps it.
+//
+// Why: the centred tangents cannot see a period-2 input (q3 − q1 = 0 for it) and the clamp zeroes
+// them at every node of a zig-zag, so the framework's cubic interpolates q_k = (−1)^k by the
+// smoothstep 1 − 2(3t² − 2t³): a semi-Lagrangian step keeps 1 − 6t² + 4t³ of the mode where
+// linear interpolation keeps 1 − 2t (0.94 against 0.8 at t = 0.1). In the smoke under the
+// plate the surviving mode couples to the vertical velocity through the buoyancy (a
+// grid-scale internal wave of the stratified layer) and shows as stripes two cells wide
+// (solvers/euler/README.md#period-2-stripes). The changes, which leave resolved data alone:
+//   - a zig-zag stencil (q2 and q3 both strict extrema of the four samples) holds only the
+//     unresolved mode: it is interpolated linearly;
+//   - otherwise the cubic is corrected by −2t(1 − t)(1 − 2t)·P, P = (q4 − q1 + 3(q2 − q3))/8
+//     the stencil's period-2 amplitude (P = 1 for q_k = (−1)^k, a third difference: 0 on
+//     quadratics), which gives the mode exactly the gain 1 − 2t of linear interpolation. On
+//     smooth data P = O(h³): the interpolant stays third order and exact on quadratics (the
+//     interpolation error of a sampled sine is half the framework's);
+//   - where the framework's value lies within [min(q2, q3), max(q2, q3)] the corrected one is
+//     clamped to that range, so flat intervals stay flat and monotone data stay in range.
+// Branch-free (selects on computed values) for the four-lane copy in cubic4.h.
+inline double monotone_cubic_1d(double q1, double q2, double q3, double q4, double t) {
+  const double cubic = framework_cubic_1d(q1, q2, q3, q4, t);
+  const double period2 = 0.125 * ((q4 - q1) + 3.0 * (q2 - q3));
+  const double corrected = cubic - 2.0 * t * (1.0 - t) * (1.0 - 2.0 * t) * period2;
+  const double lo = std::min(q2, q3), hi = std::max(q2, q3);
+  const bool inside = cubic >= lo && cubic <= hi;
+  const double kept = inside ? std::min(std::max(corrected, lo), hi) : corrected;
+  const double e1 = q2 - q1, dq = q3 - q2, e3 = q4 - q3;
+  const bool zigzag = (e1 > 0 && dq < 0 && e3 > 0) || (e1 < 0 && dq > 0 && e3 < 0);
+  return zigzag ? q2 + t * dq : kept;
 }
 
 // The 4^Dim samples of the tensor-product cubic around x: per axis the four offsets
@@ -229,24 +264,27 @@ struct CubicStencil {
   }
 };
 
-template <int Dim>
+using Cubic1d = double (*)(double, double, double, double, double);
+
+// The tensor product of the 1D cubic `Cubic` (rows along x, then y, then z).
+template <int Dim, Cubic1d Cubic = monotone_cubic_1d>
 inline double interpolate(const CubicStencil<Dim>& st, const double* d) {
   const auto& off = st.off;
   auto row = [&](std::ptrdiff_t o) {
-    return monotone_cubic_1d(d[o + off[0][0]], d[o + off[0][1]], d[o + off[0][2]], d[o + off[0][3]], st.t[0]);
+    return Cubic(d[o + off[0][0]], d[o + off[0][1]], d[o + off[0][2]], d[o + off[0][3]], st.t[0]);
   };
   if constexpr (Dim == 2) {
     double q[4];
     for (int k = 0; k < 4; ++k) q[k] = row(off[1][k]);
-    return monotone_cubic_1d(q[0], q[1], q[2], q[3], st.t[1]);
+    return Cubic(q[0], q[1], q[2], q[3], st.t[1]);
   } else {
     double r[4];
     for (int m = 0; m < 4; ++m) {
       double q[4];
       for (int k = 0; k < 4; ++k) q[k] = row(off[1][k] + off[2][m]);
-      r[m] = monotone_cubic_1d(q[0], q[1], q[2], q[3], st.t[1]);
+      r[m] = Cubic(q[0], q[1], q[2], q[3], st.t[1]);
     }
-    return monotone_cubic_1d(r[0], r[1], r[2], r[3], st.t[2]);
+    return Cubic(r[0], r[1], r[2], r[3], st.t[2]);
   }
 }
 
@@ -261,8 +299,15 @@ inline double sample_cubic(const Field<Dim>& f, const RVec<Dim>& x, double inv_h
 }
 
 template <int Dim>
+inline double sample_framework_cubic(const Field<Dim>& f, const RVec<Dim>& x, double inv_h) {
+  return interpolate<Dim, framework_cubic_1d>(CubicStencil<Dim>(f, x, inv_h), f.data.data());
+}
+
+template <int Dim>
 inline double sample(const Field<Dim>& f, const RVec<Dim>& x, double inv_h, Interpolation mode) {
-  return mode == Interpolation::Linear ? sample_linear(f, x, inv_h) : sample_cubic(f, x, inv_h);
+  return mode == Interpolation::Linear          ? sample_linear(f, x, inv_h)
+         : mode == Interpolation::FrameworkCubic ? sample_framework_cubic(f, x, inv_h)
+                                                 : sample_cubic(f, x, inv_h);
 }
 
 }  // namespace lumiflow::euler

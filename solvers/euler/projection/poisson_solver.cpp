@@ -9,7 +9,7 @@
 #include "euler/projection/jacobi.h"
 #include "euler/projection/mgpcg.h"
 #include "euler/projection/mic_pcg.h"
-#include "euler/projection/seed_jacobi.h"
+#include "euler/projection/jacobi_undamped.h"
 #include "euler/projection/sor.h"
 
 namespace lumiflow::euler {
@@ -22,18 +22,22 @@ std::unique_ptr<PoissonSolver<Dim>> construct(const PoissonParams& p) {
 
 // A row of the table; instantiates the solver for both dimensions.
 template <template <int> class Solver>
-constexpr PoissonSolverEntry entry(std::string_view name, std::string_view description) {
-  return {name, description, &construct<Solver, 2>, &construct<Solver, 3>};
+constexpr PoissonSolverEntry entry(std::string_view name, std::string_view description, int work_vectors,
+                                   bool multigrid = false) {
+  return {name, description, &construct<Solver, 2>, &construct<Solver, 3>, work_vectors, multigrid};
 }
 
 constexpr std::array kPoissonSolvers = {
-    entry<detail::SeedJacobi>("seed_jacobi", "the seed report's Jacobi, eq. (13)-(14), with its own stopping rule"),
-    entry<detail::DampedJacobi>("jacobi", "damped Jacobi, omega = 2/3 unless given"),
-    entry<detail::RedBlackGaussSeidel>("rbgs", "red-black Gauss-Seidel (omega = 1)"),
-    entry<detail::SuccessiveOverRelaxation>("sor", "red-black SOR, omega = 2/(1 + sin(pi/N)) unless given"),
-    entry<detail::PlainCg>("cg", "unpreconditioned conjugate gradients"),
-    entry<detail::MicPcg>("mic_pcg", "CG preconditioned with MIC(0) (Bridson 2015, section 5.3)"),
-    entry<detail::MgPcg>("mgpcg", "CG preconditioned with one geometric multigrid V-cycle (the default)"),
+    // Work vectors: the Jacobi variants' second iterate; the CG family's four (pcg.h), MIC(0)'s
+    // preconditioner and scratch two more.
+    entry<detail::JacobiUndamped>("jacobi_undamped",
+                                  "the seed report's Jacobi, eq. (13)-(14): undamped, stops on the update size", 1),
+    entry<detail::DampedJacobi>("jacobi", "damped Jacobi, omega = 2/3 unless given", 1),
+    entry<detail::RedBlackGaussSeidel>("rbgs", "red-black Gauss-Seidel (omega = 1)", 0),
+    entry<detail::SuccessiveOverRelaxation>("sor", "red-black SOR, omega = 2/(1 + sin(pi/N)) unless given", 0),
+    entry<detail::PlainCg>("cg", "unpreconditioned conjugate gradients", 4),
+    entry<detail::MicPcg>("mic_pcg", "CG preconditioned with MIC(0) (Bridson 2015, section 5.3)", 6),
+    entry<detail::MgPcg>("mgpcg", "CG preconditioned with one geometric multigrid V-cycle (the default)", 4, true),
 };
 
 const PoissonSolverEntry* find_entry(std::string_view name) {
@@ -56,6 +60,7 @@ const std::vector<std::string>& poisson_solver_names() {
 }
 
 void PoissonParams::read(ParamReader& r) {
+  r.document(kPoissonDocs);
   r.get("solver", solver).get("tolerance", tolerance).get_in("max_iterations", max_iterations, 0, 1000000);
   r.get("omega", omega);
   r.get("smoothing", smoothing);
@@ -77,5 +82,19 @@ std::unique_ptr<PoissonSolver<Dim>> make_poisson_solver(const PoissonParams& p) 
 
 template std::unique_ptr<PoissonSolver<2>> make_poisson_solver<2>(const PoissonParams&);
 template std::unique_ptr<PoissonSolver<3>> make_poisson_solver<3>(const PoissonParams&);
+
+template <int Dim>
+double poisson_solver_bytes(const std::string& solver, const IVec<Dim>& n) {
+  const double padded = padded_cell_count<Dim>(n);
+  double bytes = 8 * padded;
+  if (const PoissonSolverEntry* e = find_entry(solver)) {
+    bytes += 8.0 * e->work_vectors * padded;
+    if (e->multigrid) bytes += multigrid_bytes<Dim>(n);
+  }
+  return bytes;
+}
+
+template double poisson_solver_bytes<2>(const std::string&, const IVec<2>&);
+template double poisson_solver_bytes<3>(const std::string&, const IVec<3>&);
 
 }  // namespace lumiflow::euler

@@ -1,6 +1,6 @@
 // Poisson solvers for A p = b (poisson_system.h), selectable by name:
 //
-//   seed_jacobi  the seed report's Jacobi, eq. (13)-(14): p_new = (b + Σ p_valid)/n_valid from
+//   jacobi_undamped  the seed report's Jacobi, eq. (13)-(14), undamped: p_new = (b + Σ p_valid)/n_valid from
 //                p = 0, stops after max_iterations (default 50) or when max|p_new − p| < 1e-6
 //                (the report's "maximum residual", an update size, not ‖b − Ap‖)
 //   jacobi       damped Jacobi, ω = 2/3 unless `omega` is given; stops on ‖r‖/‖b‖ ≤ tolerance
@@ -13,14 +13,7 @@
 //                Gauss–Seidel smoothing, cell-centred (bi/tri)linear prolongation, restriction
 //                its transpose, coarse operators rediscretised from the fine links)
 //
-// Parameters (PoissonParams, defaults):
-//   solver          "mgpcg"
-//   tolerance       1e-6    stop when ‖b − Ap‖₂/‖b‖₂ ≤ tolerance (seed_jacobi: its own rule)
-//   max_iterations  0       0 = the solver's default (seed_jacobi 50, jacobi/rbgs/sor 20000,
-//                           cg/mic_pcg/mgpcg 2000); at most 1,000,000 (each is a sweep of the
-//                           grid in every step)
-//   omega           0       relaxation factor; 0 = the solver's default (see above)
-//   smoothing       2       mgpcg: red–black GS sweeps before and after the coarse correction
+// Parameters: kPoissonDocs below (types, defaults and bounds: docs/parameters.md).
 //
 // Every solver reports the iterations it did and the final relative residual ‖b − Ap‖/‖b‖,
 // recomputed from p at the end (never a recurrence estimate).
@@ -38,6 +31,14 @@
 #include "euler/projection/poisson_system.h"
 
 namespace lumiflow::euler {
+
+inline constexpr ParamDoc kPoissonDocs[] = {
+    {"solver", "", "the Poisson solver (the table of projection/poisson_solver.h; jacobi_undamped is the report's)"},
+    {"tolerance", "", "stop when ‖b − Ap‖₂/‖b‖₂ ≤ tolerance (jacobi_undamped: the report's own rule)"},
+    {"max_iterations", "", "0: the solver's default (jacobi_undamped 50, jacobi/rbgs/sor 20000, cg/mic_pcg/mgpcg 2000)"},
+    {"omega", "", "relaxation factor; 0: the solver's default (jacobi 2/3, sor 2/(1 + sin(π/N)))"},
+    {"smoothing", "", "mgpcg: red–black Gauss–Seidel sweeps before and after the coarse correction"},
+};
 
 struct PoissonParams {
   std::string solver = "mgpcg";
@@ -70,9 +71,10 @@ class PoissonSolver {
                              const PoissonMonitor& monitor = {}) = 0;
 };
 
-// The table of the solvers (poisson_solver.cpp): each row a name, a one-line description and
-// the constructors for 2D and 3D. The parameter check, its list of choices and
-// make_poisson_solver all read it; a new solver is a header and one row.
+// The table of the solvers (poisson_solver.cpp): each row a name, a one-line description, the
+// constructors for 2D and 3D and what the solver holds beside the system. The parameter
+// check, its list of choices, make_poisson_solver and the memory estimate all read it; a new
+// solver is a header and one row.
 template <int Dim>
 using PoissonSolverFactory = std::unique_ptr<PoissonSolver<Dim>> (*)(const PoissonParams&);
 
@@ -81,6 +83,8 @@ struct PoissonSolverEntry {
   std::string_view description;
   PoissonSolverFactory<2> make_2d;
   PoissonSolverFactory<3> make_3d;
+  int work_vectors = 0;    // padded-grid vectors besides x, b and the final residual
+  bool multigrid = false;  // holds a multigrid hierarchy (multigrid_bytes)
 };
 
 std::span<const PoissonSolverEntry> poisson_solver_table();
@@ -100,19 +104,10 @@ double relative_residual(const PoissonLevel<Dim>& A, const std::vector<double>& 
 }
 
 // Bytes a solver holds for a system of n interior cells (for memory estimates before a run):
-// the CG family's four work vectors (pcg.h), MIC(0)'s preconditioner and scratch, mgpcg's
-// multigrid hierarchy, the Jacobi variants' second iterate, and the residual vector of the
-// final check.
+// the residual vector of the final check and the work vectors and hierarchy of its table row
+// (an unknown name: none).
 template <int Dim>
-double poisson_solver_bytes(const std::string& solver, const IVec<Dim>& n) {
-  const double padded = padded_cell_count<Dim>(n);
-  double bytes = 8 * padded;
-  if (solver == "cg" || solver == "mic_pcg" || solver == "mgpcg") bytes += 32 * padded;
-  if (solver == "mic_pcg") bytes += 16 * padded;
-  if (solver == "mgpcg") bytes += multigrid_bytes<Dim>(n);
-  if (solver == "jacobi" || solver == "seed_jacobi") bytes += 8 * padded;
-  return bytes;
-}
+double poisson_solver_bytes(const std::string& solver, const IVec<Dim>& n);
 
 // A zero right-hand side has the solution x = 0 (and ‖r‖/‖b‖ is undefined): the iterative
 // solvers answer it without iterating. Returns true when `norm_b` is 0 and it did.

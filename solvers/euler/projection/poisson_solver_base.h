@@ -1,6 +1,6 @@
 // The members every Poisson solver shares: its name (the key that selected it), the stopping
 // rule (tolerance, iteration limit with the solver's own default) and an empty setup for the
-// solvers that prepare nothing. Each solver header (seed_jacobi.h, ..., mgpcg.h) derives from it.
+// solvers that prepare nothing. Each solver header (jacobi_undamped.h, ..., mgpcg.h) derives from it.
 #pragma once
 #include <string>
 #include <vector>

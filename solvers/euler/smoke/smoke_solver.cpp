@@ -13,6 +13,7 @@
 namespace lumiflow::euler {
 
 void SmokeParams::read(ParamReader& r) {
+  r.document(kSmokeParamDocs);
   r.get("dt", dt).get("air_density", air_density).get("ambient_temperature", ambient_temperature);
   r.get("alpha", alpha).get("beta", beta).get("restrict_scalars", restrict_scalars).get("max_speed", max_speed);
   r.check("dt", dt > 0 && std::isfinite(dt), "a positive, finite time step");
@@ -27,18 +28,19 @@ void SmokeParams::read(ParamReader& r) {
   r.get("serial_cells", serial_cells);
   r.check("serial_cells", serial_cells >= -1, "a cell count, or -1 for the default");
   r.get_enum("scalar_interpolation", scalar_interpolation,
-             {{"monotone_cubic", Interpolation::MonotoneCubic}, {"linear", Interpolation::Linear}});
-  if (r.has("advection")) {
+             {{"monotone_cubic", Interpolation::MonotoneCubic}, {"linear", Interpolation::Linear},
+              {"framework_cubic", Interpolation::FrameworkCubic}});
+  if (r.has("advection") || r.documenting()) {
     ParamReader a = r.child("advection");
     advection.read(a);
     a.finish();
   }
-  if (r.has("skips")) {
+  if (r.has("skips") || r.documenting()) {
     ParamReader k = r.child("skips");
     k.get("buoyancy", skips.buoyancy).get("temperature", skips.temperature).get("solids", skips.solids);
     k.finish();
   }
-  if (r.has("projection")) {
+  if (r.has("projection") || r.documenting()) {
     ParamReader pr = r.child("projection");
     projection.poisson.read(pr);
     pr.get("compatible_rhs", projection.compatible_rhs);

@@ -10,39 +10,21 @@
 //   6. advect_scalars    density and temperature through the projected velocity    §3.1 "平流"
 //                        (solid cells are reset to no smoke and ambient temperature)
 //
-// Parameters (SmokeParams, defaults, units):
-//   dt                    0.01   time step (s)
-//   air_density           1.3    ρ in the projection (kg/m³ in the framework's units)
-//   ambient_temperature   0.0    T_amb
-//   alpha                 500    Boussinesq α (smoke weight)
-//   beta                  2500   Boussinesq β (thermal buoyancy)
-//   advection             {"scheme": "semi_lagrangian", "backtrace": "euler"} for velocity
-//   scalar_interpolation  "monotone_cubic" (the framework's) or "linear"
-//   restrict_scalars      true   advect density/temperature only inside the smoke's bounding
-//                                box grown by the CFL distance + the stencil (exact: outside it
-//                                every departure stencil reads ambient values)
-//   max_speed             1e4    a face speed above this (or NaN) is a blow-up (at most 1e8)
-// Limits: dt ≤ 1e3, air_density 1e-6 … 1e6, |ambient_temperature|, |alpha|, |beta| ≤ 1e6.
+// Parameters: kSmokeParamDocs below, read by SmokeParams::read (types, defaults and bounds come
+// from the reading code: `lumiflow list --solvers --params`, docs/parameters.md).
 // A blow-up is a BlowUpError(step, phase, cause): a face speed above max_speed or not finite
 // after the buoyancy or the projection, a non-finite density or temperature after the scalar
 // advection.
-//   serial_cells          −1     grids with at most this many cells step on one thread whatever
-//                                the thread count (same bits either way); −1: 16384 in 2D
-//                                (up to 128²), 0 in 3D. Measured on the 2-core machine
-//                                (BM_Step2DForcedParallel against BM_Step2D): a 2D step of
-//                                100² took 0.8× and of 128² 0.96–1.0× the one-thread time
-//                                with 2 threads (some 170 fork/joins of microseconds' work,
-//                                the multigrid's deep 2D hierarchy), 256² 1.3×; the 3D seed
-//                                grid (15,552 cells) 1.24×
-//   projection            the ProjectionParams keys: solver ("mgpcg"), tolerance (1e-6),
-//                         max_iterations, omega, smoothing, compatible_rhs (true)
-//   skips                 {"buoyancy": true, "temperature": true, "solids": true}: skip the
-//                         buoyancy phase when α = β = 0; temperature advection when β = 0 (T
-//                         then only feeds buoyancy); the solid bookkeeping without solids
-//                         (solid faces and cells are listed once, so a scene without solids
-//                         loops over nothing). false does the work anyway, by the naive
-//                         route (every face and cell tested against the mask each step), so
-//                         the benchmark can measure what each skip saves; results are equal.
+// serial_cells −1 (the default) steps grids of at most 16384 cells in 2D (up to 128²) and none
+// in 3D on one thread whatever the thread count (same bits either way). Measured on the 2-core
+// machine (BM_Step2DForcedParallel against BM_Step2D): a 2D step of 100² took 0.8× and of 128²
+// 0.96–1.0× the one-thread time with 2 threads (some 170 fork/joins of microseconds' work, the
+// multigrid's deep 2D hierarchy), 256² 1.3×; the 3D seed grid (15,552 cells) 1.24×.
+// The skips leave out the buoyancy phase when α = β = 0, the temperature advection when β = 0
+// (T then only feeds buoyancy) and the solid bookkeeping without solids (solid faces and cells
+// are listed once, so a scene without solids loops over nothing); false does the work anyway
+// by the naive route (every face and cell tested against the mask each step), so the benchmark
+// can measure what each skip saves; results are equal.
 // Skipped work is exact: it only leaves out operations whose result is known.
 #pragma once
 #include <array>
@@ -54,6 +36,29 @@
 #include "euler/smoke/scene.h"
 
 namespace lumiflow::euler {
+
+inline constexpr ParamDoc kSmokeParamDocs[] = {
+    {"dt", "s", "time step"},
+    {"air_density", "kg/m³", "ρ of the projection, in the framework's units"},
+    {"ambient_temperature", "", "T_amb of the buoyancy"},
+    {"alpha", "", "Boussinesq α: the smoke's weight"},
+    {"beta", "", "Boussinesq β: the thermal buoyancy"},
+    {"restrict_scalars", "", "advect density and temperature only inside the smoke's bounding box grown by the "
+                             "CFL distance and the stencil (exact: outside it every stencil reads ambient values)"},
+    {"max_speed", "", "a face speed above this, or not finite, is a blow-up"},
+    {"serial_cells", "cells", "grids with at most this many cells step on one thread; -1: 16384 in 2D, 0 in 3D"},
+    {"scalar_interpolation", "", "monotone_cubic: the framework's with its period-2 response damped as linear "
+                                 "interpolation damps it (grid/interpolation.h); linear; framework_cubic: the "
+                                 "framework's unmodified, which keeps the stripes under the plate"},
+    {"advection", "", "the velocity's advection (advection/advection.h)"},
+    {"skips", "", "work left out when the scene does not need it (exact)"},
+    {"skips.buoyancy", "", "skip the buoyancy phase when alpha = beta = 0"},
+    {"skips.temperature", "", "skip the temperature advection when beta = 0"},
+    {"skips.solids", "", "list the solid faces and cells once instead of testing the mask every step"},
+    {"projection", "", "the pressure projection (projection/poisson_solver.h)"},
+    {"projection.compatible_rhs", "", "make the right-hand side compatible (zero mean over each closed region); "
+                                      "false: the report's, used as it is"},
+};
 
 struct SkipParams {
   bool buoyancy = true;

@@ -76,6 +76,27 @@ inline void write_render(harness::CaseOutputs& out, const std::string& name, Ren
 // that the error against it is not correlated noise.
 inline std::uint64_t reference_seed(std::uint64_t seed) { return seed + 0x9e3779b9ULL; }
 
+// A converged reference is a shared artifact (harness/artifact.h): render_image's outputs for
+// `params` (its keys: render_image.cpp), rendered once per run store with the reference seed
+// and compared against by every case and experiment that asks for the same one.
+inline void need_reference(harness::ArtifactNeeds& needs, Json params) {
+  needs.need("reference", "render_image", std::move(params), reference_seed(needs.rng_seed()));
+}
+
+// The reference as render_image stored it: the mean's exact floats, the variance of the mean
+// (0 where it wrote none: one sample per pixel) and the ray counts.
+inline RenderOutput stored_reference(const harness::CaseContext& ctx) {
+  const harness::StoredArtifact& a = ctx.artifact("reference");
+  RenderOutput r;
+  r.mean = a.image("image");
+  r.variance_of_mean = a.variance("image");
+  if (r.variance_of_mean.empty()) r.variance_of_mean = Image(r.mean.width(), r.mean.height(), r.mean.channels(), 0.0f);
+  r.rays.primary = static_cast<std::int64_t>(a.metric("rays_primary"));
+  r.rays.shadow = static_cast<std::int64_t>(a.metric("rays_shadow"));
+  r.rays.secondary = static_cast<std::int64_t>(a.metric("rays_secondary"));
+  return r;
+}
+
 // Images of the rendered size alive at a case's peak: `images` of 3 float channels (a
 // render keeps its mean and its variance; the harness then writes each output image as PFM
 // text and PNG, about 1.5 images more: measured 667 MB peak RSS for one 4000² render with

@@ -4,10 +4,10 @@
 //
 // Parameters: kDielectricDocs below and width, height (render.h); min_weight is subject to
 // the ray-tree bound of check_whitted_tree (render.h).
-// Outputs: images exact, seed, difference (|seed − exact| per channel); metrics
-// mean_exact, mean_seed, mean_abs_difference, max_abs_difference, changed_fraction
+// Outputs: images exact, unweighted, difference (|unweighted − exact| per channel); metrics
+// mean_exact, mean_unweighted, mean_abs_difference, max_abs_difference, changed_fraction
 // (pixels differing by more than 1e-3 in a channel), rays_* of each variant (prefixes
-// exact_, seed_); timings exact_s, seed_s.
+// exact_, unweighted_); timings exact_s, unweighted_s.
 #include <algorithm>
 
 #include "render/drivers/common.h"
@@ -57,10 +57,10 @@ struct DielectricParams {
 void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
   RenderSettings s = p.settings();
   const Scene scene = take_prepared(p.loaded, s, ctx.out);
-  RenderOutput exact = timed_render(scene, s, ctx.seed, ctx.out, "exact_s");
+  RenderOutput exact = timed_render(scene, s, ctx.rng_seed, ctx.out, "exact_s");
   ctx.progress.steps(1, 2);
-  s.whitted.variant = WhittedVariant::Seed;
-  RenderOutput seed = timed_render(scene, s, ctx.seed, ctx.out, "seed_s");
+  s.whitted.variant = WhittedVariant::Unweighted;
+  RenderOutput unweighted = timed_render(scene, s, ctx.rng_seed, ctx.out, "unweighted_s");
   ctx.progress.steps(2, 2);
 
   Image diff(exact.mean.width(), exact.mean.height(), 3);
@@ -70,7 +70,7 @@ void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
     for (int x = 0; x < diff.width(); ++x) {
       bool ch = false;
       for (int c = 0; c < 3; ++c) {
-        const double d = std::abs(double(seed.mean.at(x, y, c)) - double(exact.mean.at(x, y, c)));
+        const double d = std::abs(double(unweighted.mean.at(x, y, c)) - double(exact.mean.at(x, y, c)));
         diff.at(x, y, c) = static_cast<float>(d);
         sum += d;
         worst = std::max(worst, d);
@@ -79,14 +79,14 @@ void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
       changed += ch;
     }
   ctx.out.metric("mean_exact", image_mean(exact.mean));
-  ctx.out.metric("mean_seed", image_mean(seed.mean));
+  ctx.out.metric("mean_unweighted", image_mean(unweighted.mean));
   ctx.out.metric("mean_abs_difference", sum / static_cast<double>(diff.size()));
   ctx.out.metric("max_abs_difference", worst);
   ctx.out.metric("changed_fraction", static_cast<double>(changed) / (double(diff.width()) * diff.height()));
   ray_metrics(ctx.out, exact.rays, "exact_");
-  ray_metrics(ctx.out, seed.rays, "seed_");
+  ray_metrics(ctx.out, unweighted.rays, "unweighted_");
   ctx.out.image("exact", std::move(exact.mean), harness::Display::Sqrt);
-  ctx.out.image("seed", std::move(seed.mean), harness::Display::Sqrt);
+  ctx.out.image("unweighted", std::move(unweighted.mean), harness::Display::Sqrt);
   ctx.out.image("difference", std::move(diff), harness::Display::Sqrt);
 }
 
@@ -94,7 +94,7 @@ void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
 
 harness::SolverInfo dielectric_compare_solver() {
   return harness::make_solver<DielectricParams>(
-      "dielectric_compare", "render", 4, "Whitted dielectric: exact Fresnel + TIR against the seed's unweighted sum",
+      "dielectric_compare", "render", 5, "Whitted dielectric: exact Fresnel + TIR against the seed's unweighted sum",
       run_dielectric);
 }
 

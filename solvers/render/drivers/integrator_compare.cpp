@@ -1,18 +1,15 @@
 // Solver "integrator_compare": ray cast, Whitted and the two path tracers on NRenderer's
 // scenes, with the error of each against its own converged reference.
 //
-// Parameters (defaults):
-//   method       "path_default" — ray_cast | whitted (on point_scene) | path_seed |
-//                path_default (on path_scene)
-//   point_scene  required: the point-light scene (ray_cast_cornel)
-//   path_scene   required: the area-light scene (path_tracing_cornel)
-//   width, height 0 (the scenes'), spp 1, max_depth 4 (path; Whitted uses 50), ref_spp 256
-//   (limits: limits.h; both scenes are read and checked at validate time)
+// Parameters: kIntegratorCompareDocs below and width, height (render.h); types, defaults and
+// bounds: docs/parameters.md. Both scenes are read and checked at validate time.
 // The path tracers share one reference (default path tracer, ref_spp, box filter,
-// independent streams) and both use the box filter, so that they converge to the same
-// image; ray cast and Whitted are deterministic (their error is 0 by construction — the
+// independent streams), a shared artifact rendered once per run store by render_image
+// (common.h: need_reference), and both use the box filter, so that they converge to the
+// same image; ray cast and Whitted are deterministic (their error is 0 by construction — the
 // figure shows their time).
-// Outputs: image "image" with its variance (0 for deterministic methods); metrics rmse, rmse_debiased, rays_*; timings render_s, reference_s.
+// Outputs: image "image" with its variance (0 for deterministic methods); metrics rmse,
+// rmse_debiased, rays_*; timing render_s (the reference's is in its artifact's timings.json).
 #include <cmath>
 #include <string_view>
 
@@ -24,7 +21,7 @@
 namespace lumiflow::render {
 namespace {
 
-enum class Method { RayCast, Whitted, PathSeed, PathDefault };
+enum class Method { RayCast, Whitted, PathNRenderer, PathDefault };
 
 struct MethodChoice {
   std::string_view name;
@@ -37,9 +34,19 @@ struct MethodChoice {
 const MethodChoice kMethods[] = {
     {"ray_cast", "ray cast on point_scene", Method::RayCast, IntegratorKind::RayCast, PathVariant::Default},
     {"whitted", "Whitted on point_scene", Method::Whitted, IntegratorKind::Whitted, PathVariant::Default},
-    {"path_seed", "the seed's path tracer on path_scene", Method::PathSeed, IntegratorKind::Path, PathVariant::Seed},
+    {"path_nrenderer", "the seed's path tracer (NRenderer's SimplePathTracing) on path_scene", Method::PathNRenderer, IntegratorKind::Path, PathVariant::NRenderer},
     {"path_default", "the default path tracer on path_scene", Method::PathDefault, IntegratorKind::Path,
      PathVariant::Default},
+};
+
+constexpr ParamDoc kIntegratorCompareDocs[] = {
+    {"method", "", "ray_cast, whitted (on point_scene), path_nrenderer (the seed's path tracer), path_default "
+                   "(on path_scene)"},
+    {"point_scene", "", "the point-light scene (ray_cast_cornel)"},
+    {"path_scene", "", "the area-light scene (path_tracing_cornel)"},
+    {"spp", "", "samples per pixel"},
+    {"max_depth", "", "path tracers' depth cap (Whitted uses 50)"},
+    {"ref_spp", "", "samples per pixel of the path tracers' shared reference"},
 };
 
 struct CompareParams {
@@ -53,6 +60,7 @@ struct CompareParams {
   bool path() const { return choice().integrator == IntegratorKind::Path; }
 
   void read(ParamReader& r) {
+    r.document(kIntegratorCompareDocs);
     r.get_enum("method", method, choice_names(kMethods));
     r.require_path("point_scene", point_scene).require_path("path_scene", path_scene);
     read_image_size(r, width, height);
@@ -72,6 +80,18 @@ struct CompareParams {
       estimate_whitted_stack(r, s);
     }
   }
+
+  // The path tracers' reference: the default path tracer on path_scene, box filter, ref_spp.
+  void artifacts(harness::ArtifactNeeds& needs) const {
+    if (!path()) return;
+    need_reference(needs, {{"scene", needs.case_params().at("path_scene")},
+                           {"integrator", "path"},
+                           {"filter", "box"},
+                           {"width", width},
+                           {"height", height},
+                           {"max_depth", max_depth},
+                           {"spp", ref_spp}});
+  }
 };
 
 void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
@@ -82,8 +102,7 @@ void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
   const Scene scene = take_prepared(path ? p.path_loaded : p.point_loaded, s, ctx.out);
   if (!path) {
     s.integrator = p.choice().integrator;
-    RenderOutput r = timed_render(scene, s, ctx.seed, ctx.out, "render_s");
-    ctx.out.timing("reference_s", 0.0);
+    RenderOutput r = timed_render(scene, s, ctx.rng_seed, ctx.out, "render_s");
     ctx.out.metric("rmse", 0.0);
     ctx.out.metric("rmse_debiased", 0.0);
     ray_metrics(ctx.out, r.rays);
@@ -93,12 +112,10 @@ void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
   s.integrator = IntegratorKind::Path;
   s.path.max_depth = p.max_depth;
   s.filter = PixelFilter::Box;
-  RenderSettings ref_s = s;
-  ref_s.spp = p.ref_spp;
-  const RenderOutput ref = timed_render(scene, ref_s, reference_seed(ctx.seed), ctx.out, "reference_s");
+  const RenderOutput ref = stored_reference(ctx);
   set_path_variant(s.path, p.choice().path_variant);
   s.spp = p.spp;
-  RenderOutput r = timed_render(scene, s, ctx.seed, ctx.out, "render_s");
+  RenderOutput r = timed_render(scene, s, ctx.rng_seed, ctx.out, "render_s");
   double var_ref = 0;
   for (float v : ref.variance_of_mean.values()) var_ref += v;
   const double e = rmse(r.mean, ref.mean);

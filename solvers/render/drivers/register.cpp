@@ -9,5 +9,6 @@ void register_solvers(harness::SolverRegistry& registry) {
   registry.add(dielectric_compare_solver());
   registry.add(roulette_study_solver());
   registry.add(integrator_compare_solver());
+  registry.add(render_vs_reference_solver());
 }
 }  // namespace lumiflow::render

@@ -45,7 +45,7 @@ void run_render_image(const RenderImageParams& p, harness::CaseContext& ctx) {
   const Stopwatch load;
   const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
   ctx.out.timing("scene_s", load.seconds());
-  RenderOutput r = timed_render(scene, p.settings, ctx.seed, ctx.out, "render_s");
+  RenderOutput r = timed_render(scene, p.settings, ctx.rng_seed, ctx.out, "render_s");
   ray_metrics(ctx.out, r.rays);
   ctx.out.metric("mean_radiance", image_mean(r.mean));
   ctx.out.metric("black_fraction", new_black_fraction(r.mean, Image(r.mean.width(), r.mean.height(), 3, 1.0f)));

@@ -8,4 +8,5 @@ harness::SolverInfo render_image_solver();
 harness::SolverInfo dielectric_compare_solver();
 harness::SolverInfo roulette_study_solver();
 harness::SolverInfo integrator_compare_solver();
+harness::SolverInfo render_vs_reference_solver();
 }  // namespace lumiflow::render

@@ -1,16 +1,18 @@
 // Solver "roulette_study": one Russian-roulette setting against a reference rendered
 // without roulette (seed report §2: stopP = 1e-4, "2.22 s → 1.58 s", "small black dots").
 //
-// Parameters (defaults): scene (required), rr "none" — the roulette setting as
-// "<kind>[:<value>]": none, seed:<stop_p>, fixed:<q>, throughput:<min_depth>;
-// ref_spp 0 (0: 16 × spp; deterministic integrators use spp); every RenderSettings key
-// (integrators/render.h; roulette keys are set from rr). fixed uses roulette_min_depth
-// (default 3).
+// Parameters: kRouletteStudyDocs below and every RenderSettings key (integrators/render.h;
+// the roulette keys are set from rr, fixed uses roulette_min_depth); types, defaults and
+// bounds: docs/parameters.md.
+// The reference is a shared artifact (common.h: need_reference): render_image with the
+// case's parameters, no roulette and ref_spp samples, so every roulette setting of a sweep
+// (and any experiment asking for the same reference) compares against one render.
 // Outputs: image "image" (+ variance); metrics rmse (against the reference), rmse_debiased
 // (the reference's own noise removed), bias = mean(image) − mean(reference) with
 // bias_standard_error, black_fraction (pixels black here but not in the reference),
 // rays_* (deterministic), rays_saved_fraction (1 − rays per sample / reference's),
-// efficiency_rays = 1 / (MSE × rays_total); timings render_s, reference_s.
+// efficiency_rays = 1 / (MSE × rays_total); timing render_s (the reference's is in its
+// artifact's timings.json).
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -23,6 +25,13 @@
 namespace lumiflow::render {
 namespace {
 
+constexpr ParamDoc kRouletteStudyDocs[] = {
+    {"scene", "", "the scene: .json or NRenderer .scn, relative to the spec"},
+    {"rr", "", "the roulette setting as \"<kind>[:<number>]\": none, uncompensated:<stop_p> (the seed's), "
+               "fixed:<q>, throughput:<min_depth>"},
+    {"ref_spp", "", "samples per pixel of the reference without roulette; 0: 16 × spp (deterministic integrators: spp)"},
+};
+
 struct RouletteStudyParams {
   std::filesystem::path scene;
   std::string rr = "none";
@@ -31,28 +40,12 @@ struct RouletteStudyParams {
   std::shared_ptr<Scene> loaded;  // the scene as read() found it
 
   void read(ParamReader& r) {
+    r.document(kRouletteStudyDocs);
     r.require_path("scene", scene).get("rr", rr).get_in("ref_spp", ref_spp, 0, kMaxSamplesPerPixel);  // 0: 16 × spp
     settings.read(r);
     RouletteParams& rp = settings.path.roulette;
-    const auto colon = rr.find(':');
-    const std::string name = rr.substr(0, colon);
-    std::optional<double> number;
-    if (colon != std::string::npos && colon + 1 < rr.size()) {
-      std::string problem;
-      number = parse_double(rr.substr(colon + 1), problem);  // all of it: "0.5abc" is not 0.5
-      r.check("rr", number.has_value(), "\"<kind>[:<number>]\" (after the colon: " + problem + ")");
-    }
-    std::string forms;
-    const RouletteChoice* choice = nullptr;
-    for (const RouletteChoice& c : kRouletteChoices) {
-      forms += (forms.empty() ? "" : ", ") + std::string(c.name) + (c.number.empty() ? "" : ":<" + std::string(c.number) + ">");
-      if (c.name == name) choice = &c;
-    }
-    r.check("rr", choice != nullptr, "one of " + forms);
-    const std::string expected = choice->set(rp, number);
-    r.check("rr", expected.empty(), expected);
-    r.check("rr", rp.stop_p >= 0 && rp.stop_p < 1 && rp.q >= 0 && rp.q < 1 && rp.min_depth >= 0,
-            "a probability in [0, 1) or a depth >= 0");
+    const std::string rr_problem = apply_roulette_setting(rr, rp);
+    r.check("rr", rr_problem.empty(), rr_problem);
     settings.whitted.roulette = rp;
     r.finish();
     loaded = read_scene(r, "scene", scene);
@@ -60,19 +53,28 @@ struct RouletteStudyParams {
     estimate_images(r, settings, *loaded, 4.0);  // the reference's and the image's mean and variance
     estimate_whitted_stack(r, settings);
   }
+
+  bool stochastic() const { return settings.integrator == IntegratorKind::Path || settings.spp > 1; }
+  int reference_spp() const { return stochastic() ? (ref_spp > 0 ? ref_spp : 16 * settings.spp) : settings.spp; }
+
+  // The reference: these parameters without roulette, with reference_spp() samples.
+  void artifacts(harness::ArtifactNeeds& needs) const {
+    Json ref = needs.case_params();
+    for (const char* key : {"rr", "ref_spp", "roulette", "roulette_stop_p", "roulette_q", "roulette_min_depth"})
+      ref.erase(key);
+    ref["spp"] = reference_spp();
+    need_reference(needs, std::move(ref));
+  }
 };
 
 void run_roulette(const RouletteStudyParams& p, harness::CaseContext& ctx) {
   const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
-  const bool stochastic = p.settings.integrator == IntegratorKind::Path || p.settings.spp > 1;
-  // Step 1: the reference — no roulette, more samples, independent streams.
-  RenderSettings ref_s = p.settings;
-  ref_s.path.roulette = ref_s.whitted.roulette = RouletteParams{};
-  ref_s.spp = stochastic ? (p.ref_spp > 0 ? p.ref_spp : 16 * p.settings.spp) : p.settings.spp;
-  const RenderOutput ref = timed_render(scene, ref_s, reference_seed(ctx.seed), ctx.out, "reference_s");
+  const bool stochastic = p.stochastic();
+  // Step 1: the reference — no roulette, more samples, independent streams (an artifact).
+  const RenderOutput ref = stored_reference(ctx);
   ctx.progress.steps(1, 2);
   // Step 2: the setting under study.
-  RenderOutput img = timed_render(scene, p.settings, ctx.seed, ctx.out, "render_s");
+  RenderOutput img = timed_render(scene, p.settings, ctx.rng_seed, ctx.out, "render_s");
   ctx.progress.steps(2, 2);
   // Step 3: error, bias (with its standard error), black dots, rays.
   const double n = static_cast<double>(img.mean.size());
@@ -89,7 +91,7 @@ void run_roulette(const RouletteStudyParams& p, harness::CaseContext& ctx) {
   ctx.out.metric("black_fraction", new_black_fraction(img.mean, ref.mean));
   ray_metrics(ctx.out, img.rays);
   const double per_sample = double(img.rays.total()) / p.settings.spp;
-  const double ref_per_sample = double(ref.rays.total()) / ref_s.spp;
+  const double ref_per_sample = double(ref.rays.total()) / p.reference_spp();
   ctx.out.metric("rays_saved_fraction", 1.0 - per_sample / ref_per_sample);
   ctx.out.metric("efficiency_rays", e > 0 ? 1.0 / (e * e * double(img.rays.total())) : 0.0);
   write_render(ctx.out, "image", std::move(img), stochastic);

@@ -58,7 +58,7 @@ Vec3 sample_lights(const Scene& scene, const Vec3& x, const Vec3& n, const Vec3&
 }  // namespace
 
 Vec3 path_radiance(const Scene& scene, const Ray& camera_ray, const PathParams& p, Rng& rng, RayCounts& counts) {
-  const bool seed = p.variant == PathVariant::Seed;
+  const bool seed = p.variant == PathVariant::NRenderer;
   const bool nee = p.nee && !scene.area_lights.empty();
   Vec3 L{0.0, 0.0, 0.0}, beta{1.0, 1.0, 1.0};
   Ray ray = camera_ray;

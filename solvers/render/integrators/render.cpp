@@ -78,7 +78,7 @@ const IntegratorChoice kIntegrators[] = {
 
 const Choice<WhittedVariant> kWhittedVariants[] = {
     {"exact", "every light, Fresnel-weighted reflection and refraction, TIR, absorption", WhittedVariant::Exact},
-    {"seed", "the seed report's unweighted sum with IOR 1.5", WhittedVariant::Seed},
+    {"unweighted", "the seed report's unweighted sum with IOR 1.5", WhittedVariant::Unweighted},
 };
 
 struct PathVariantChoice {
@@ -90,7 +90,7 @@ struct PathVariantChoice {
 
 const PathVariantChoice kPathVariants[] = {
     {"default", "cosine sampling, next-event estimation with MIS", PathVariant::Default, [](PathParams&) {}},
-    {"seed", "NRenderer SimplePathTracing: uniform hemisphere, no light sampling", PathVariant::Seed,
+    {"nrenderer", "NRenderer SimplePathTracing (the seed's): uniform hemisphere, no light sampling", PathVariant::NRenderer,
      [](PathParams& p) {
        p.sampler = HemisphereSampler::Uniform;
        p.nee = false;
@@ -136,8 +136,8 @@ void RenderSettings::read(ParamReader& r) {
   PathVariant path_variant = path.variant;
   r.get_enum("path_variant", path_variant, choice_names(kPathVariants));
   set_path_variant(path, path_variant);
-  const bool seed_path = path.variant == PathVariant::Seed;
-  filter = integrator == IntegratorKind::Path ? (seed_path ? PixelFilter::NRenderer : PixelFilter::Box)
+  const bool nrenderer_path = path.variant == PathVariant::NRenderer;
+  filter = integrator == IntegratorKind::Path ? (nrenderer_path ? PixelFilter::NRenderer : PixelFilter::Box)
                                               : PixelFilter::Corner;
   r.get_enum("filter", filter, choice_names(kFilters));
   int depth = integrator == IntegratorKind::Path ? path.max_depth : whitted.max_depth;

@@ -22,17 +22,17 @@ inline constexpr ParamDoc kImageSizeDocs[] = {
 inline constexpr ParamDoc kRenderSettingsDocs[] = {
     {"integrator", "", "ray_cast: first hit, Lambert; whitted: mirror and dielectric trees; path: path tracing"},
     {"spp", "", "samples per pixel"},
-    {"whitted_variant", "", "exact: Fresnel-weighted with total internal reflection; seed: the report's unweighted sum"},
-    {"path_variant", "", "default: cosine sampling with next-event estimation; seed: the report's path tracer "
-                         "(uniform hemisphere, no NEE, NRenderer's pixel jitter)"},
+    {"whitted_variant", "", "exact: Fresnel-weighted with total internal reflection; unweighted: the seed report's sum of local, reflected and refracted"},
+    {"path_variant", "", "default: cosine sampling with next-event estimation; nrenderer: NRenderer's SimplePathTracing, "
+                         "the seed's (uniform hemisphere, no NEE, its pixel jitter)"},
     {"filter", "", "corner: NRenderer's shoot(j/W, i/H); box: uniform over the pixel; nrenderer: jitter in "
                    "[-1, 1]^2 around the corner. Default: corner for ray_cast and whitted, box for path, "
-                   "nrenderer for the seed path variant"},
+                   "nrenderer for the nrenderer path variant"},
     {"max_depth", "", "bounces: Whitted's tree depth (default 50) or the path length cap (default 4)"},
     {"min_weight", "", "Whitted: a branch whose weight falls below this is not traced"},
-    {"sampler", "", "path: hemisphere sampling of the diffuse bounce (the seed variant: uniform)"},
+    {"sampler", "", "path: hemisphere sampling of the diffuse bounce (the nrenderer variant: uniform)"},
     {"nee", "", "path: next-event estimation, a shadow ray to the area light at every diffuse hit "
-                "(the seed variant: false)"},
+                "(the nrenderer variant: false)"},
     {"mis", "", "path with nee: weight light and BSDF samples by the power heuristic"},
     {"t_min", "scene units", "ray offset against self-intersection (default: Whitted 0.01, path 1e-3)"},
     {"accel", "", "auto: a BVH from bvh_min_primitives primitives on; bvh: always; none: a loop over the primitives"},

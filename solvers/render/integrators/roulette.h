@@ -1,6 +1,6 @@
 // Russian roulette (Arvo & Kirk 1990; pbrt-v4 §13.1.4), three variants and none:
 //   none        never stop early (paths end at the depth cap)
-//   seed        the seed report's: at every call stop with probability stop_p (1e-4), no
+//   uncompensated  the seed report's: at every call stop with probability stop_p (1e-4), no
 //               compensation — biased (energy is lost with probability stop_p per call)
 //   fixed       from depth min_depth on, stop with probability q and divide survivors by 1 − q
 //   throughput  from depth min_depth on, q = max(0, 1 − max component of the path
@@ -18,14 +18,15 @@
 #include "core/vec.h"
 #include "render/choices.h"
 #include "render/limits.h"
+#include "render/scene/number_text.h"
 
 namespace lumiflow::render {
 
-enum class RouletteKind { None, Seed, Fixed, Throughput };
+enum class RouletteKind { None, Uncompensated, Fixed, Throughput };
 
 struct RouletteParams {
   RouletteKind kind = RouletteKind::None;
-  double stop_p = 1e-4;  // seed: stop probability per call
+  double stop_p = 1e-4;  // uncompensated: stop probability per call
   double q = 0.25;       // fixed: stop probability per bounce
   int min_depth = 3;     // fixed/throughput: first depth at which roulette may stop a path
 
@@ -49,10 +50,11 @@ inline constexpr RouletteChoice kRouletteChoices[] = {
        p.kind = RouletteKind::None;
        return "";
      }},
-    {"seed", "the seed report's: stop with stop_p at every call, no compensation (biased)", RouletteKind::Seed,
+    {"uncompensated", "the seed report's: stop with stop_p at every call, no compensation (biased)",
+     RouletteKind::Uncompensated,
      "stop_p",
      [](RouletteParams& p, std::optional<double> v) -> std::string {
-       p.kind = RouletteKind::Seed;
+       p.kind = RouletteKind::Uncompensated;
        p.stop_p = v.value_or(RouletteParams{}.stop_p);
        return "";
      }},
@@ -75,9 +77,9 @@ inline constexpr RouletteChoice kRouletteChoices[] = {
 
 // The keys RouletteParams::read reads with an empty prefix.
 inline constexpr ParamDoc kRouletteDocs[] = {
-    {"roulette", "", "Russian roulette: none, seed (the report's, biased), fixed (q after min_depth, compensated), "
+    {"roulette", "", "Russian roulette: none, uncompensated (the seed report's, biased), fixed (q after min_depth, compensated), "
                      "throughput (pbrt-v4's q = 1 - max throughput, compensated)"},
-    {"roulette_stop_p", "", "seed: stop probability at every call, without compensation"},
+    {"roulette_stop_p", "", "uncompensated: stop probability at every call"},
     {"roulette_q", "", "fixed: stop probability per bounce from roulette_min_depth on"},
     {"roulette_min_depth", "", "fixed and throughput: the first depth at which a path may be stopped"},
 };
@@ -91,13 +93,38 @@ inline void RouletteParams::read(ParamReader& r, const std::string& prefix) {
   r.check(prefix + "roulette_min_depth", min_depth >= 0, "a depth >= 0");
 }
 
+// Applies a roulette setting written as one string, "<name>[:<number>]" (e.g.
+// "uncompensated:1e-4", "fixed:0.25", "throughput:3"), to `p`. Returns "" or, when the text
+// is not such a setting, what was expected (for ParamReader::check).
+inline std::string apply_roulette_setting(const std::string& text, RouletteParams& p) {
+  const auto colon = text.find(':');
+  const std::string name = text.substr(0, colon);
+  std::optional<double> number;
+  if (colon != std::string::npos && colon + 1 < text.size()) {
+    std::string problem;
+    number = parse_double(text.substr(colon + 1), problem);  // all of it: "0.5abc" is not 0.5
+    if (!number) return "\"<kind>[:<number>]\" (after the colon: " + problem + ")";
+  }
+  std::string forms;
+  const RouletteChoice* choice = nullptr;
+  for (const RouletteChoice& c : kRouletteChoices) {
+    forms += (forms.empty() ? "" : ", ") + std::string(c.name) + (c.number.empty() ? "" : ":<" + std::string(c.number) + ">");
+    if (c.name == name) choice = &c;
+  }
+  if (!choice) return "one of " + forms;
+  if (std::string expected = choice->set(p, number); !expected.empty()) return expected;
+  if (!(p.stop_p >= 0 && p.stop_p < 1 && p.q >= 0 && p.q < 1 && p.min_depth >= 0))
+    return "a probability in [0, 1) or a depth >= 0";
+  return "";
+}
+
 // The roulette weight at `depth` for a path of throughput `beta`: 0 when the path stops,
 // otherwise the factor its estimate is multiplied by (1/(1 − q); 1 for the seed variant).
 // Draws a random number only when roulette is active at this depth.
 inline double roulette_weight(const RouletteParams& p, int depth, const Vec3& beta, Rng& rng) {
   switch (p.kind) {
     case RouletteKind::None: return 1.0;
-    case RouletteKind::Seed: return rng.uniform() < p.stop_p ? 0.0 : 1.0;
+    case RouletteKind::Uncompensated: return rng.uniform() < p.stop_p ? 0.0 : 1.0;
     case RouletteKind::Fixed:
       if (depth < p.min_depth) return 1.0;
       return rng.uniform() < p.q ? 0.0 : 1.0 / (1.0 - p.q);

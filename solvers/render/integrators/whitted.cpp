@@ -151,7 +151,7 @@ struct Whitted {
     const Material& m = scene.materials[static_cast<std::size_t>(hit.material)];
     const bool front = dot(ray.d, hit.n) < 0.0;
     const Vec3 nf = front ? hit.n : -hit.n;
-    if (p.variant == WhittedVariant::Seed) seed_shade(m, ray, hit, decay, f);
+    if (p.variant == WhittedVariant::Unweighted) seed_shade(m, ray, hit, decay, f);
     else exact_shade(m, ray, hit, nf, front, weight, f);
     // Step 3 (applied in finish): absorption along a segment inside a dielectric.
     if (m.kind == MaterialKind::Dielectric && !front && max_component(m.absorption) > 0.0) {

@@ -22,7 +22,7 @@ inline std::array<float, 3> density_ramp(double rho) {
 }
 
 template <int Dim>
-Image render_frame(const Wcsph<Dim>& s, int longest_side) {
+Image render_frame(const SphSolver<Dim>& s, int longest_side) {
   const WcsphParams& p = s.params();
   // Horizontal axis 0, vertical = the axis against gravity; depth = the remaining one (3D).
   const int up = s.up_axis();
@@ -60,7 +60,7 @@ Image render_frame(const Wcsph<Dim>& s, int longest_side) {
 
 // The fluid particles of a 3D run as spheres of sphere_radius × spacing, coloured by
 // density_ramp(ρ); the container from the solver's box (view/particle_render.h).
-inline Image render_particles(const Wcsph<3>& s, const view::ParticleRenderParams& p) {
+inline Image render_particles(const SphSolver<3>& s, const view::ParticleRenderParams& p) {
   const WcsphParams& q = s.params();
   const auto& f = s.fluid();
   std::vector<view::SplatSphere> spheres(f.size());

@@ -23,11 +23,16 @@
 
 namespace lumiflow::sph {
 
+inline constexpr ParamDoc kSceneKeyDocs[] = {
+    {"scene", "", "a scene file (experiments/scenes/sph/*.json) of WcsphParams keys; the experiment's keys override it"},
+};
+
 class SceneAndOverrides {
  public:
   // Reads the scene (checked on its own, so that its errors name the scene file), then the
   // overrides of `r`, and checks the combination. `r` must outlive this object.
   explicit SceneAndOverrides(ParamReader& r) : keys_(r) {
+    r.document(kSceneKeyDocs);
     std::filesystem::path scene;
     r.get_path("scene", scene);
     if (!scene.empty()) {

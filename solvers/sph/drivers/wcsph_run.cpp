@@ -1,25 +1,13 @@
-// Solver "wcsph_run": runs one WCSPH scene (2D or 3D) for a simulated time and records its
-// evolution. Used by the block2d, kernels, restitution, dambreak2d and twoblocks3d experiments.
+// Solvers "wcsph_run" and "sph_run": run one SPH scene (2D or 3D) for a simulated time and
+// record its evolution. wcsph_run runs WCSPH (the block2d, kernels, restitution, dambreak2d and
+// twoblocks3d experiments); sph_run runs the pressure solver named by its key `solver`
+// (sph_solvers experiment) and records the solver's accuracy and iterations too.
 //
-// Parameters (defaults):
-//   scene          —        scene file (experiments/scenes/sph/*.json, keys of WcsphParams)
-//   any WcsphParams key     overrides the scene (see sph/wcsph/wcsph_params.h)
-//   t_end          2.0      simulated time, s
-//   sample_every   0.01     series sampling interval, s
-//   frames         []       times (s, ascending) of the frames written as images frame0, frame1, ...
-//   image_size     200      pixels of the longest side of a frame
-//   render         true     3D: also write render0, render1, ... at the frame times, the
-//                           particles as Lambert-shaded spheres through a pinhole camera
-//                           (experiments/particle_render.h)
-//   camera                  3D: that camera, {position, look_at, up, fov_deg, width, height} as
-//                           in the render scenes (view::read_camera, NRenderer semantics);
-//                           absent keys keep the default: the container seen from azimuth 45°
-//                           (from +x, −y for z up) and 30° above, fov 40°, image_size²
-//   sphere_radius  0.5      3D: sphere radius in particle spacings
-//   rest_speed     0.02     time_to_rest: first time after the kinetic-energy peak at which
-//                           the rms speed stays below this (m/s) until the end
-//   report_times   []       times (s, ascending) of the metrics ke_t<k>, density_error_t<k> (k = index)
-//   front_T        [1,2,3]  dam break only: dimensionless times (ascending) of the metrics front_Z_T<k>
+// Parameters: kRunDocs below, the scene and every WcsphParams key (wcsph/wcsph_params.h), and
+// for sph_run the key `solver` and the PressureSolveParams keys (pressure/pressure_solve_params.h);
+// `lumiflow list --solvers --params` gives their types, defaults and bounds. The 3D camera,
+// absent, sees the container from azimuth 45° (from +x, −y for z up) and 30° above, fov 40°,
+// image_size².
 // Limits: at most kMaxTimes entries per list, at most kMaxSteps time steps (t_end / dt, or
 // t_end / (cfl h / c0) with the CFL rule) and samples (t_end / sample_every).
 //
@@ -31,6 +19,13 @@
 // above the floor, m); dam break (dam_a > 0): series `front` (T, Z) with Z = x_front/a,
 // T = t √(2g/a), and `column` (T, H) with H = column height at the left wall / (2a),
 // metrics front_Z_T<k>, residual_height. Timings: seconds per phase and per step.
+// sph_run also: metrics steps, dt_mean, density_error_mean and density_error_max (percent: the
+// mean and the largest over the steps of the mean compression mean_i max(ρ_i/ρ0 − 1, 0) of
+// each step's density pass), iterations_mean (pressure-solver iterations per step: DFSPH's
+// density + divergence solves, IISPH's solve, 0 for WCSPH), density_iterations_mean,
+// divergence_iterations_mean, unconverged_solves (solves stopped by their cap; the first is
+// also a warning with its step and phase); timing seconds_per_simulated_second.
+// Limits (incompressible solvers): at most kMaxSteps steps at dt_min (CFL) or dt (fixed).
 #include <algorithm>
 #include <cmath>
 
@@ -41,12 +36,33 @@
 #include "view/particle_render.h"
 #include "sph/drivers/scene_params.h"
 #include "sph/drivers/sph_solvers.h"
+#include "sph/fluid/pressure_solvers.h"
 #include "sph/wcsph/wcsph.h"
 
 namespace lumiflow::sph {
 
 using namespace lumiflow::view;  // the renders of solvers/view
 namespace {
+
+constexpr ParamDoc kRunDocs[] = {
+    {"t_end", "s", "simulated time"},
+    {"sample_every", "s", "interval of the series' samples"},
+    {"frames", "s", "times (ascending) of the frames written as images frame0, frame1, ..."},
+    {"image_size", "px", "the longest side of a frame"},
+    {"render", "", "3D: also write render0, render1, ... at the frame times: the particles as Lambert-shaded "
+                   "spheres through a pinhole camera (view/particle_render.h)"},
+    {"sphere_radius", "spacings", "3D: the rendered spheres' radius"},
+    {"camera", "", "3D: the render's camera, as in the render scenes (view/camera_json.h); absent keys keep the "
+                   "default view of the container"},
+    {"rest_speed", "m/s", "time_to_rest: the first time after the kinetic-energy peak at which the rms speed stays "
+                          "below this until the end"},
+    {"report_times", "s", "times (ascending) of the metrics ke_t<k>, density_error_t<k>"},
+    {"front_T", "", "dam break only: dimensionless times (ascending) of the metrics front_Z_T<k>"},
+};
+constexpr ParamDoc kSolverChoiceDocs[] = {
+    {"solver", "", "the pressure solver: wcsph (Becker & Teschner 2007), dfsph (Bender & Koschier 2015), iisph "
+                   "(Ihmsen et al. 2014)"},
+};
 
 struct WcsphRunParams {
   WcsphParams sim;
@@ -59,10 +75,21 @@ struct WcsphRunParams {
   std::vector<double> front_T{1.0, 2.0, 3.0};
   bool shaded_render = true;  // key "render"
   ParticleRenderParams particles;  // 3D only
+  // sph_run only (wcsph_run rejects these keys as unknown):
+  bool choose_solver = false;
+  PressureSolver solver = PressureSolver::Wcsph;
+  PressureSolveParams solve;
 
   void read(ParamReader& r) {
     const SceneAndOverrides in(r);
     sim = in.params();
+    r.document(kRunDocs);
+    if (choose_solver) {
+      r.document(kSolverChoiceDocs);
+      r.get_enum("solver", solver, pressure_solver_names());
+      solve.read_fields(r);
+      solve.validate(r, sim);
+    }
     r.get("t_end", t_end).get("sample_every", sample_every).get("frames", frames).get("image_size", image_size);
     r.get("rest_speed", rest_speed).get("report_times", report_times).get("front_T", front_T);
     r.check("t_end", t_end > 0, "a positive simulated time in seconds");
@@ -80,13 +107,20 @@ struct WcsphRunParams {
       particles.camera = default_particle_camera(Vec3{q.box_lo[0], q.box_lo[1], q.box_lo[2]},
                                                  Vec3{q.box_hi[0], q.box_hi[1], q.box_hi[2]}, up, image_size);
     }
-    if (r.has("camera")) view::read_camera(r.child("camera"), particles.camera);
+    if (r.has("camera") || r.documenting()) view::read_camera(r.child("camera"), particles.camera);
     r.check("rest_speed", rest_speed > 0, "a positive speed");
     // Times in ascending order: each is taken when the run first reaches it.
     check_times(r, "frames", frames, 0.0, t_end, "frame times within [0, t_end]");
     check_times(r, "report_times", report_times, 0.0, t_end, "report times within [0, t_end]");
     check_times(r, "front_T", front_T, 0.0, 1e300, "non-negative dimensionless times");
-    check_step_count(in.keys(), sim, sim.dt, "dt", t_end);
+    if (solver == PressureSolver::Wcsph) {
+      check_step_count(in.keys(), sim, sim.dt, "dt", t_end);
+    } else {  // the incompressible CFL rule never goes below dt_min
+      WcsphParams fixed = sim;
+      fixed.time_step = TimeStepRule::Fixed;
+      const bool cfl = sim.time_step == TimeStepRule::Cfl;
+      check_step_count(cfl ? KeySources(r) : in.keys(), fixed, cfl ? solve.dt_min : sim.dt, cfl ? "dt_min" : "dt", t_end);
+    }
     r.check("sample_every", t_end / sample_every <= kMaxSteps,
             "a sampling interval of at least t_end / " + short_number(kMaxSteps) + " = " +
                 short_number(t_end / kMaxSteps) + " s");
@@ -105,6 +139,9 @@ struct WcsphRunParams {
   // RGB images, the series rows (a std::vector of doubles each).
   void estimate_memory(const SceneAndOverrides& in, const ParamReader& r) const {
     estimate_solver_memory(in);
+    if (solver != PressureSolver::Wcsph)  // the solves' per-particle arrays: 6 doubles and a vector
+      r.estimate_memory("solver", count_particles(sim).fluid * 8.0 * (6 + sim.dim),
+                        "for the pressure solver's per-particle arrays");
     const double frame_bytes = 3.0 * 4.0 * image_size * image_size;
     const double render_bytes = sim.dim == 3 && shaded_render
                                     ? (3.0 * 4.0 + 8.0 + 4.0) * particles.camera.width * particles.camera.height
@@ -122,7 +159,7 @@ struct WcsphRunParams {
 // Dam-break front: the largest x of the fluid, and the column height at the left wall
 // (highest particle within one spacing of it).
 template <int Dim>
-std::pair<double, double> front_and_column(const Wcsph<Dim>& s) {
+std::pair<double, double> front_and_column(const SphSolver<Dim>& s) {
   const auto& f = s.fluid();
   const double sp = s.params().spacing, x0 = s.params().box_lo[0];
   const int up = s.up_axis();
@@ -136,7 +173,8 @@ std::pair<double, double> front_and_column(const Wcsph<Dim>& s) {
 
 template <int Dim>
 void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
-  Wcsph<Dim> s(p.sim, ctx.seed);
+  const std::unique_ptr<SphSolver<Dim>> solver = make_pressure_solver<Dim>(p.solver, p.sim, p.solve, ctx.rng_seed);
+  SphSolver<Dim>& s = *solver;
   const WcsphParams& q = s.params();
   const double floor_h = q.box_lo[static_cast<std::size_t>(s.up_axis())];
   const bool dam = q.dam_a > 0;
@@ -192,6 +230,8 @@ void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
     }
   };
   std::int64_t steps_total = 0;
+  double compression_sum = 0, compression_max = 0, dt_sum = 0;
+  std::int64_t density_iterations = 0, divergence_iterations = 0;
   while (true) {
     const double t = s.time();
     if (t + 1e-12 >= next_sample) {
@@ -207,6 +247,12 @@ void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
     if (t >= p.t_end - 1e-12) break;
     s.step();
     ++steps_total;
+    const double compression = s.mean_compression();
+    compression_sum += compression;
+    compression_max = std::max(compression_max, compression);
+    dt_sum += s.last_dt();
+    density_iterations += s.last_solve().density_iterations;
+    divergence_iterations += s.last_solve().divergence_iterations;
     ctx.progress.steps(static_cast<std::int64_t>(s.time() / p.t_end * 1000), 1000);
   }
   ctx.out.series("energy", std::move(energy));
@@ -229,9 +275,26 @@ void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
   ctx.out.metric("wall_clamps", static_cast<double>(s.wall_clamps()));
   ctx.out.metric("splash_height", splash > -1e299 ? splash : 0.0);
   double total = 0;
-  for (int ph = 0; ph < kPhaseCount; ++ph) {
-    ctx.out.timing(std::string("phase_") + kPhaseNames[static_cast<std::size_t>(ph)], s.phase_seconds()[static_cast<std::size_t>(ph)]);
-    total += s.phase_seconds()[static_cast<std::size_t>(ph)];
+  for (const auto& [name, seconds] : s.phase_times()) {
+    ctx.out.timing("phase_" + name, seconds);
+    total += seconds;
+  }
+  if (p.choose_solver) {
+    const double steps = std::max<double>(1.0, static_cast<double>(steps_total));
+    ctx.out.metric("dt_mean", dt_sum / steps);
+    ctx.out.metric("density_error_mean", 100.0 * compression_sum / steps);
+    ctx.out.metric("density_error_max", 100.0 * compression_max);
+    ctx.out.metric("iterations_mean", static_cast<double>(density_iterations + divergence_iterations) / steps);
+    ctx.out.metric("density_iterations_mean", static_cast<double>(density_iterations) / steps);
+    ctx.out.metric("divergence_iterations_mean", static_cast<double>(divergence_iterations) / steps);
+    ctx.out.metric("unconverged_solves", static_cast<double>(s.unconverged_solves()));
+    if (s.unconverged_solves() > 0) {
+      const UnconvergedSolve& u = s.first_unconverged();
+      ctx.out.warning(fmt::format("{} pressure solves stopped at their iteration cap; the first at step {} in phase '{}': "
+                                  "mean error {:.3g} % > tolerance {:.3g} % after {} iterations",
+                                  s.unconverged_solves(), u.step, u.phase, 100 * u.error, 100 * u.tolerance, u.iterations));
+    }
+    ctx.out.timing("seconds_per_simulated_second", s.time() > 0 ? total / s.time() : 0.0);
   }
   ctx.out.timing("step_mean", steps_total > 0 ? total / static_cast<double>(steps_total) : 0.0);
   ctx.out.timing("us_per_particle_step", steps_total > 0 ? 1e6 * total / (static_cast<double>(steps_total) * n) : 0.0);
@@ -241,12 +304,27 @@ void run_wcsph(const WcsphRunParams& p, harness::CaseContext& ctx) {
   dispatch_dim(p.sim.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 
+// sph_run: the same run with the pressure solver of key `solver`.
+struct SphRunParams : WcsphRunParams {
+  void read(ParamReader& r) {
+    choose_solver = true;
+    WcsphRunParams::read(r);
+  }
+};
+
+void run_sph(const SphRunParams& p, harness::CaseContext& ctx) { run_wcsph(p, ctx); }
+
 }  // namespace
 
 harness::SolverInfo wcsph_run_solver() {
   return harness::make_solver<WcsphRunParams>("wcsph_run", "sph", 3,
                                               "Weakly compressible SPH (2D/3D) of a scene: energy, density, frames",
                                               run_wcsph);
+}
+
+harness::SolverInfo sph_run_solver() {
+  return harness::make_solver<SphRunParams>(
+      "sph_run", "sph", 1, "SPH (2D/3D) of a scene with the pressure solver of `solver` (WCSPH, DFSPH, IISPH)", run_sph);
 }
 
 }  // namespace lumiflow::sph

@@ -2,11 +2,8 @@
 // for t_end at each dt of a list and records whether it blows up (BlowUpError: NaN,
 // particles leaving the domain, runaway kinetic energy), at which step and in which phase.
 //
-// Parameters (defaults):
-//   scene, any WcsphParams key   as for wcsph_run
-//   dts        [0.0005, 0.001, 0.002, 0.004, 0.008]   time steps to try, s (ascending; at most
-//                       kMaxTimes of them, each ≤ 1e3 s and giving at most kMaxSteps steps)
-//   t_end      0.5      simulated time per try, s
+// Parameters: kStabilityDocs below, the scene and every WcsphParams key, as for wcsph_run
+// (types, defaults and bounds: docs/parameters.md).
 //
 // Outputs: series `stability` (dt, stable, blowup_step, ke_final, cfl = dt c0 / h);
 // metrics largest_stable_dt (0 if none), largest_stable_cfl, smallest_unstable_dt (−1 if
@@ -23,6 +20,11 @@
 namespace lumiflow::sph {
 namespace {
 
+constexpr ParamDoc kStabilityDocs[] = {
+    {"dts", "s", "the time steps to try, ascending"},
+    {"t_end", "s", "simulated time of each try"},
+};
+
 struct WcsphStabilityParams {
   WcsphParams sim;
   std::vector<double> dts{0.0005, 0.001, 0.002, 0.004, 0.008};
@@ -31,6 +33,7 @@ struct WcsphStabilityParams {
   void read(ParamReader& r) {
     const SceneAndOverrides in(r);
     sim = in.params();
+    r.document(kStabilityDocs);
     r.get("dts", dts).get("t_end", t_end);
     r.check("dts", !dts.empty() && std::is_sorted(dts.begin(), dts.end()), "an ascending list of time steps");
     r.check("dts", dts.size() <= kMaxTimes, "at most " + std::to_string(kMaxTimes) + " time steps");
@@ -54,7 +57,7 @@ void run_dim(const WcsphStabilityParams& p, harness::CaseContext& ctx) {
     WcsphParams sim = p.sim;
     sim.dt = p.dts[k];
     sim.time_step = TimeStepRule::Fixed;
-    Wcsph<Dim> s(sim, ctx.seed);
+    Wcsph<Dim> s(sim, ctx.rng_seed);
     c0 = s.eos().sound_speed();
     const auto steps = static_cast<std::int64_t>(std::ceil(p.t_end / sim.dt - 1e-9));
     double stable = 1, step_of = -1, ke = 0;

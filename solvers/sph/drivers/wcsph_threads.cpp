@@ -2,11 +2,8 @@
 // speed-up"). Runs the same scene for `steps` steps with 1 thread and with `threads`
 // threads, checks that both end with the same bits, and times every phase.
 //
-// Parameters (defaults):
-//   scene, any WcsphParams key   as for wcsph_run
-//   steps      200     steps per run (at most kMaxSteps, as warmup)
-//   warmup     20      steps before the timed ones (leave the initial lattice)
-//   threads    2       the parallel run's thread count (1 to 256)
+// Parameters: kThreadsDocs below, the scene and every WcsphParams key, as for wcsph_run
+// (types, defaults and bounds: docs/parameters.md).
 //
 // Outputs: metrics particles, pairs (neighbour pairs at the end), identical_bits (1 when the
 // positions and velocities of the two runs are equal bit for bit), kinetic_energy.
@@ -21,6 +18,12 @@
 namespace lumiflow::sph {
 namespace {
 
+constexpr ParamDoc kThreadsDocs[] = {
+    {"steps", "", "timed steps of each run"},
+    {"warmup", "", "steps before the timed ones (to leave the initial lattice)"},
+    {"threads", "", "the parallel run's thread count"},
+};
+
 struct WcsphThreadsParams {
   WcsphParams sim;
   int steps = 200, warmup = 20, threads = 2;
@@ -29,6 +32,7 @@ struct WcsphThreadsParams {
     const SceneAndOverrides in(r);
     sim = in.params();
     const int max_steps = static_cast<int>(kMaxSteps);
+    r.document(kThreadsDocs);
     r.get_in("steps", steps, 1, max_steps).get_in("warmup", warmup, 0, max_steps).get_in("threads", threads, 1, 256);
     // One solver at a time, and the end states of both runs (positions and velocities).
     estimate_solver_memory(in);
@@ -48,7 +52,7 @@ void run_dim(const WcsphThreadsParams& p, harness::CaseContext& ctx) {
   };
   auto run = [&](int threads) {
     ThreadScope scope(threads);
-    Wcsph<Dim> s(p.sim, ctx.seed);
+    Wcsph<Dim> s(p.sim, ctx.rng_seed);
     for (int k = 0; k < p.warmup; ++k) s.step();
     const auto before = s.phase_seconds();
     const Stopwatch watch;

@@ -17,10 +17,10 @@
 //
 // Constant sets:
 //   exact   the normalised constants above (∫W dV = 1).
-//   seed    the seed report's constants: 2D viscosity Laplacian 30/(πh⁵) (Eq. in §三(三)6),
+//   laplacian_30  the seed report's constants: 2D viscosity Laplacian 30/(πh⁵) (Eq. in §三(三)6),
 //           all others as above (the seed's poly6 4/(πh⁸), its 2D poly6 gradient (21) and
 //           its 3D constants (23)–(26) are the exact ones).
-//   seed3d  the 3D constants used in 2D: the seed author's first attempt, which made the
+//   3d_in_2d  the 3D constants used in 2D: the seed author's first attempt, which made the
 //           particles "explode" (report §四); kept so that the blow-up can be reproduced.
 #pragma once
 #include <cmath>
@@ -34,7 +34,7 @@
 namespace lumiflow::sph {
 
 enum class KernelKind { Poly6, Spiky, Viscosity, CubicSpline, WendlandC2 };
-enum class KernelConstants { Exact, Seed, Seed3D };
+enum class KernelConstants { Exact, Laplacian30, ThreeDInTwoD };
 
 // The choices of the kernel parameters (density_kernel, pressure_kernel, viscosity_kernel) and
 // of kernel_constants: the names read, listed in errors and printed, with their values.
@@ -42,7 +42,7 @@ inline const std::vector<std::pair<std::string, KernelKind>> kKernelKinds = {
     {"poly6", KernelKind::Poly6},         {"spiky", KernelKind::Spiky},          {"viscosity", KernelKind::Viscosity},
     {"cubic", KernelKind::CubicSpline}, {"wendland", KernelKind::WendlandC2}};
 inline const std::vector<std::pair<std::string, KernelConstants>> kKernelConstantSets = {
-    {"exact", KernelConstants::Exact}, {"seed", KernelConstants::Seed}, {"seed3d", KernelConstants::Seed3D}};
+    {"exact", KernelConstants::Exact}, {"laplacian_30", KernelConstants::Laplacian30}, {"3d_in_2d", KernelConstants::ThreeDInTwoD}};
 
 inline const char* kernel_name(KernelKind k) {
   for (const auto& [name, kind] : kKernelKinds)
@@ -60,14 +60,14 @@ class Kernel {
       : kind_(kind), h_(h), h2_(h * h) {
     constexpr double pi = std::numbers::pi;
     // The constant set decides which dimension's normalisation is used.
-    const bool as3d = Dim == 3 || constants == KernelConstants::Seed3D;
+    const bool as3d = Dim == 3 || constants == KernelConstants::ThreeDInTwoD;
     switch (kind) {
       case KernelKind::Poly6: sigma_ = as3d ? 315.0 / (64.0 * pi * std::pow(h, 9)) : 4.0 / (pi * std::pow(h, 8)); break;
       case KernelKind::Spiky: sigma_ = as3d ? 15.0 / (pi * std::pow(h, 6)) : 10.0 / (pi * std::pow(h, 5)); break;
       case KernelKind::Viscosity:
         // sigma_ holds the Laplacian constant K.
         if (as3d) sigma_ = 45.0 / (pi * std::pow(h, 6));
-        else sigma_ = (constants == KernelConstants::Seed ? 30.0 : 40.0) / (pi * std::pow(h, 5));
+        else sigma_ = (constants == KernelConstants::Laplacian30 ? 30.0 : 40.0) / (pi * std::pow(h, 5));
         break;
       case KernelKind::CubicSpline: sigma_ = as3d ? 8.0 / (pi * h * h * h) : 40.0 / (7.0 * pi * h * h); break;
       case KernelKind::WendlandC2: sigma_ = as3d ? 21.0 / (2.0 * pi * h * h * h) : 7.0 / (pi * h * h); break;

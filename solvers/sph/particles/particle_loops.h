@@ -92,6 +92,24 @@ void for_each_particle_chunk(std::ptrdiff_t n, std::ptrdiff_t chunk, F&& f) {
   }
 }
 
+// The passes of a step run over the chunks of the neighbour rows (particle_chunk), owner first:
+// f(b, e) for each chunk [b, e) of the n particles; a pass that reduces writes one value per
+// chunk (index b / chunk_size(n)) and adds them in chunk order after it.
+inline std::size_t chunk_size(std::size_t n) { return static_cast<std::size_t>(particle_chunk(static_cast<std::ptrdiff_t>(n))); }
+inline std::size_t chunk_count(std::size_t n) { return (n + chunk_size(n) - 1) / chunk_size(n); }
+template <class F>
+void for_each_chunk(std::size_t n, F&& f) {
+  for_each_particle_chunk(static_cast<std::ptrdiff_t>(n), particle_chunk(static_cast<std::ptrdiff_t>(n)),
+                          [&](std::ptrdiff_t, std::ptrdiff_t b, std::ptrdiff_t e) {
+                            f(static_cast<std::size_t>(b), static_cast<std::size_t>(e));
+                          });
+}
+
+// Per-chunk flags of a pass, OR-ed after it (a check, never a result).
+inline bool any_set(const std::vector<std::uint8_t>& flags) {
+  return std::find(flags.begin(), flags.end(), std::uint8_t{1}) != flags.end();
+}
+
 // One parallel region for a multi-pass loop over n particles (fewer fork/joins than one
 // parallel_for per pass): f(t, nt) runs on each of the nt threads of the team, which split the
 // work with team_slice and synchronise with team_barrier. Below the grain size the team is

@@ -22,6 +22,9 @@
 // non-finite density, pressure or acceleration in its own pass, the checks of the integrated
 // state in "integrate".
 //
+// The scene, the neighbour search, the density pass, the blow-up checks of the integrated state
+// and the diagnostics are the shared FluidState's (fluid/fluid_state.h), as in DFSPH and IISPH.
+//
 // Every pass runs over the chunks of the neighbour rows, owner first (particle_loops.h), and
 // writes per-particle or per-chunk results only: the same bits for any thread count.
 #pragma once
@@ -37,6 +40,7 @@
 #include "sph/kernels/kernel.h"
 #include "sph/neighbors/uniform_grid.h"
 #include "sph/particles/particle_set.h"
+#include "sph/fluid/sph_solver.h"
 #include "sph/wcsph/wcsph_params.h"
 
 namespace lumiflow::sph {
@@ -47,7 +51,7 @@ inline constexpr std::array<const char*, kPhaseCount> kPhaseNames = {"neighbours
                                                                       "accelerations", "integrate"};
 
 template <int Dim>
-class Wcsph {
+class Wcsph : public SphSolver<Dim> {
  public:
   using V = Vec<Dim>;
 
@@ -58,35 +62,14 @@ class Wcsph {
   // Explicit particles (tests): positions and velocities, the rest from params.
   Wcsph(const WcsphParams& params, std::vector<V> x, std::vector<V> v);
 
-  void step();
+  void step() override;
+  // Runs only the neighbour, density and pressure passes (tests, initial diagnostics).
+  void update_density() override;
+  std::vector<std::pair<std::string, double>> phase_times() const override;
 
-  const ParticleSet<Dim>& fluid() const { return fluid_; }
-  ParticleSet<Dim>& fluid() { return fluid_; }
-  const BoundaryParticles<Dim>& boundary() const { return boundary_; }
-  const NeighborList& neighbours() const { return nbr_; }
-  const TaitEos& eos() const { return eos_; }
-  const WcsphParams& params() const { return p_; }
-  // The settling drag may be switched off during a run (hydrostatic tests).
-  void set_damping(double rate) { p_.damping = rate; }
-  double time() const { return time_; }
-  std::int64_t steps() const { return steps_; }
-  double last_dt() const { return dt_; }
+  const TaitEos& eos() const { return s_.eos; }
   // Seconds spent in each phase since construction (not deterministic: timing only).
   const std::array<double, kPhaseCount>& phase_seconds() const { return phase_seconds_; }
-
-  // Diagnostics (deterministic reductions).
-  double kinetic_energy() const;
-  V momentum() const;
-  double mean_density_error() const;  // mean |ρ/ρ0 − 1| of the last density pass
-  double max_density_ratio() const;   // max ρ/ρ0
-  double min_pair_distance() const;   // over the last neighbour list (h if none)
-  double max_height() const;          // highest coordinate against gravity
-  int up_axis() const { return up_axis_; }
-  // Particle-steps in which a wall clamp acted (the guard of the wall-particle model).
-  std::int64_t wall_clamps() const { return wall_clamps_; }
-
-  // Runs only the neighbour and density passes (tests, initial diagnostics).
-  void update_density();
 
   // How integrate() loops: one fused pass (the default, fast), or the rules as separate plain
   // passes over the particles, the readable reference the tests compare bit for bit with it.
@@ -94,7 +77,12 @@ class Wcsph {
   void set_integrate_loop(IntegrateLoop loop) { integrate_loop_ = loop; }
 
  private:
-  void init(std::vector<V> x, std::vector<V> v);
+  using SphSolver<Dim>::s_;
+  using SphSolver<Dim>::dt_;
+  using SphSolver<Dim>::time_;
+  using SphSolver<Dim>::steps_;
+  using IntegrateTotals = typename FluidState<Dim>::IntegrateTotals;
+
   void reorder_particles();
   void find_neighbours();
   void compute_density();
@@ -102,40 +90,14 @@ class Wcsph {
   void compute_accelerations();
   void choose_time_step();
   void integrate();
-  // What the end-of-step loop found: the sums and flags of the blow-up checks.
-  struct IntegrateTotals {
-    double kinetic = 0.0;
-    std::int64_t clamps = 0;
-    bool bad = false, out = false;
-  };
   template <class Wall>
   IntegrateTotals integrate_fused(const BoxWalls<Dim>& walls);
   template <class Wall>
   IntegrateTotals integrate_in_passes(const BoxWalls<Dim>& walls);
-  void check_integrated_state(const IntegrateTotals& totals);
 
-  WcsphParams p_;
-  ParticleSet<Dim> fluid_;
-  BoundaryParticles<Dim> boundary_;
-  Kernel<Dim> w_density_, w_pressure_, w_viscosity_;
-  TaitEos eos_;
-  V box_lo_, box_hi_, grid_lo_, grid_hi_, gravity_;
-  double margin_ = 0.0;       // how far outside the box a particle may be before it has "left"
-  double energy_limit_ = 0.0;
-  int up_axis_ = Dim - 1;
-  UniformGrid<Dim> grid_, boundary_grid_;
-  NeighborList nbr_, boundary_nbr_;
-  double time_ = 0.0, dt_ = 0.0;
-  std::int64_t steps_ = 0;
-  std::int64_t wall_clamps_ = 0;
   std::array<double, kPhaseCount> phase_seconds_{};
   IntegrateLoop integrate_loop_ = IntegrateLoop::Fused;
 };
-
-// The rest density a regular lattice of `spacing` gives with kernel w and mass m = 1:
-// Σ_j W(|x_j|) over the (infinite) lattice, the basis of the "lattice" mass rule.
-template <int Dim>
-double lattice_kernel_sum(const Kernel<Dim>& w, double spacing);
 
 extern template class Wcsph<2>;
 extern template class Wcsph<3>;

@@ -7,15 +7,17 @@
 
 namespace lumiflow::sph {
 void WcsphParams::read_fields(ParamReader& r) {
+  r.document(kWcsphParamDocs);
   r.get("dim", dim).get("box_lo", box_lo).get("box_hi", box_hi);
-  if (r.has("blocks")) {
-    blocks.clear();
+  if (r.has("blocks") || r.documenting()) {
+    std::vector<FluidBlock> read;
     for (ParamReader& b : r.children("blocks")) {
       FluidBlock blk;
       b.require("lo", blk.lo).require("hi", blk.hi).get("velocity", blk.velocity);
       b.finish();
-      blocks.push_back(blk);
+      read.push_back(blk);
     }
+    if (!r.documenting()) blocks = std::move(read);  // documenting: the default blocks stay
   }
   r.get("dam_a", dam_a).get("tank_length", tank_length).get("tank_height", tank_height).get("tank_depth", tank_depth);
   r.get("spacing", spacing).get("jitter", jitter).get("h", h).get("rho0", rho0).get("gamma", gamma);

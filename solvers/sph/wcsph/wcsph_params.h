@@ -2,68 +2,23 @@
 // scene, with defaults = the seed's 2D block (docs/seed.md#fluid-defaults, #fluid-derived). SI units; lengths
 // in m, the mass unit is kg per m^Dim (2D masses are per metre of depth).
 //
-// Scene
-//   dim            2        2 or 3
-//   box_lo/box_hi  ±2.02    container corners (seed 2D: lowerBound/upperBound)
-//   blocks         [{lo: [-0.8,-0.8], hi: [0.8,0.8], velocity: [0,0]}]  fluid blocks; each is
-//                  filled with floor(size/spacing) particles per axis at cell centres
-//   dam_a          0        > 0: dam break, overrides box and blocks: a column a × 2a (× depth)
-//   tank_length    0        dam break tank length (≥ 6 dam_a), height tank_height, depth tank_depth (3D)
-//   tank_height, tank_depth
-//   spacing        0.02     particle spacing (seed particleSpace; not scaled with the box)
-//   jitter         0        random offset per particle, fraction of the spacing (seed: 1)
-// Physics
-//   h              0.04     kernel support radius (seed supportRadius)
-//   rho0 1000, gamma 7      Tait EOS, seed Eq. (19)
-//   pressure_scale "stiffness"  B = stiffness (seed) | "sound_speed": B = rho0 c0²/γ
-//   stiffness      70       Pa;  sound_speed (c0) 0 m/s
-//   clamp_negative_pressure true (seed)
-//   density_kernel "poly6", pressure_kernel "spiky", viscosity_kernel "viscosity"
-//   kernel_constants "exact" | "seed" | "seed3d" (see kernels/kernel.h)
-//   viscosity      0.03     μ of seed Eq. (22)
-//   viscosity_form "seed"   a_i = μ Σ_j (v_j − v_i)/ρ_j ∇²W (Eq. (22) divided by m) |
-//                  "muller": a_i = μ/ρ_i Σ_j m (v_j − v_i)/ρ_j ∇²W (Müller 2003 Eq. (14),
-//                  μ in Pa·s; pairwise antisymmetric, conserves momentum)
-//   gravity        [0, -9.8]  m/s²
-//   mass_rule      "volume" m = ρ0 spacing^Dim (seed) | "lattice" m = ρ0 / Σ_j W over the
-//                  regular lattice (rest density exact in the interior)
-// Time stepping
-//   dt             0.0016   s (seed 2D; 3D 0.002)
-//   time_step      "fixed" | "cfl": dt = min(dt, cfl h / (c0 + v_max)) each step
-//   cfl            0.4
-//   max_velocity   0        per-component velocity clamp (framework: 10), 0 = off
-//   damping        0        linear drag a −= damping v, 1/s: only to settle an initial state
-//                           (hydrostatic tests); the acoustic mode of a column is barely
-//                           damped by the viscosity term (rate ν k²)
-// Walls
-//   walls          "clamp"  seed: position clamped to the box, normal velocity × −restitution |
-//                  "framework": docs/seed.md#fluid-reference-sph | "particles": Akinci et al. 2012, with the
-//                  clamp (restitution 0) as a guard (boundary/box_walls.h)
-//   restitution    0        seed clamp: 0 (v_n = 0) or 0.7 (v_n → −0.7 v_n)
-//   attenuation    0.7      framework: velocity attenuation; wall_eps 1e-5 m
-//   boundary_layers 0       particles: layers of wall particles (0: ceil(h / spacing))
-//   boundary_volume "lattice"  Ψ_b = ρ0 / Σ W over the full regular lattice (the wall particles
-//                  sit on the fluid's lattice, so a fluid particle at a wall sees a complete
-//                  neighbourhood) | "akinci": Ψ_b = ρ0 / Σ_k W_bk over wall particles only
-//                  (Akinci 2012 Eq. (4)–(5); meant for a single-layer surface sampling, it
-//                  over-weights the inner layer of a thick wall: +5.8 % density at the floor)
-// Blow-up
-//   kinetic_limit  100      the kinetic energy after a step may not exceed this factor ×
-//                           (initial kinetic energy + M |g| H + ½ M c0²): M the fluid mass, H the
-//                           box height along gravity's axis, ½ M c0² the energy scale of the EOS
-//                           (Wcsph::init). validate requires a finite bound of it (H the largest
-//                           box extent, the block speeds for the initial kinetic energy)
-// Memory order
-//   reorder_every  0        > 0: every that many steps (from the first) the fluid particles are
-//                           renumbered by their grid cells, and the wall particles once at the
-//                           start, so that neighbours are near in memory. Off by default:
-//                           renumbering changes the summation order, so the results differ in
-//                           the last bits from the unreordered run (they are still the same for
-//                           any thread count); ParticleSet::id keeps each particle's original index.
-//   reorder_order  "morton" the cells in Z-order (Morton: coordinate bits interleaved) | "cells":
-//                           in the grid's own order (x fastest), which the neighbour scans follow
-//                           (from a random order 7–11 % faster than Z-order, bench/sph
-//                           BM_WcsphStepDamBreak3D100kScrambled*)
+// The keys, with their units and meanings: kWcsphParamDocs below (types, defaults and bounds
+// come from the reading code: `lumiflow list --solvers --params`, docs/parameters.md). Notes:
+// - damping only settles an initial state (hydrostatic tests): the acoustic mode of a column is
+//   barely damped by the viscosity term (rate ν k²).
+// - boundary_volume "akinci" (Akinci 2012 Eq. (4)–(5)) is meant for a single-layer surface
+//   sampling; it over-weights the inner layer of a thick wall (+5.8 % density at the floor).
+//   "lattice" sits the wall particles on the fluid's lattice, so a fluid particle at a wall sees a
+//   complete neighbourhood.
+// - kinetic_limit bounds the kinetic energy after a step by that factor × (initial kinetic
+//   energy + M |g| H + ½ M c0²): M the fluid mass, H the box height along gravity's axis, ½ M c0²
+//   the energy scale of the EOS (Wcsph::init). validate requires a finite bound of it (H the
+//   largest box extent, the block speeds for the initial kinetic energy).
+// - reorder_every is off by default: renumbering changes the summation order, so the results
+//   differ in the last bits from the unreordered run (they are still the same for any thread
+//   count); ParticleSet::id keeps each particle's original index. reorder_order "cells" follows
+//   the neighbour scans' order: from a random order 7–11 % faster than Z-order (bench/sph
+//   BM_WcsphStepDamBreak3D100kScrambled*).
 //
 // Limits (a value outside them is a ParamError naming its key; the run would be meaningless,
 // overflow an index type or exhaust the memory before it gets anywhere):
@@ -93,13 +48,71 @@
 
 namespace lumiflow::sph {
 
+// The keys of WcsphParams, read by read_fields from the scene file and from the experiment.
+inline constexpr ParamDoc kWcsphParamDocs[] = {
+    // Scene
+    {"dim", "", "2 or 3"},
+    {"box_lo", "m", "container's lower corner (seed 2D: lowerBound)"},
+    {"box_hi", "m", "container's upper corner (seed 2D: upperBound)"},
+    {"blocks", "", "fluid blocks, each filled with floor(size / spacing) particles per axis at cell centres"},
+    {"blocks[].lo", "m", "a block's lower corner"},
+    {"blocks[].hi", "m", "a block's upper corner"},
+    {"blocks[].velocity", "m/s", "a block's initial velocity (default 0)"},
+    {"dam_a", "m", "> 0: a dam break, a column a × 2a (× depth), replacing box and blocks"},
+    {"tank_length", "m", "dam break: tank length (at least 6 dam_a)"},
+    {"tank_height", "m", "dam break: tank height (at least 2 dam_a)"},
+    {"tank_depth", "m", "3D dam break: tank depth"},
+    {"spacing", "m", "particle spacing (seed particleSpace; not scaled with the box)"},
+    {"jitter", "", "random offset per particle, a fraction of the spacing (seed: 1)"},
+    // Physics
+    {"h", "m", "kernel support radius (seed supportRadius)"},
+    {"rho0", "kg/m^dim", "rest density"},
+    {"gamma", "", "Tait exponent, seed Eq. (19)"},
+    {"pressure_scale", "", "stiffness: B = stiffness (seed); sound_speed: B = rho0 c0² / γ"},
+    {"stiffness", "Pa", "B of the Tait equation when pressure_scale is stiffness"},
+    {"sound_speed", "m/s", "c0 when pressure_scale is sound_speed"},
+    {"clamp_negative_pressure", "", "pressure below 0 is set to 0 (seed)"},
+    {"density_kernel", "", "kernel of the density sum (kernels/kernel.h)"},
+    {"pressure_kernel", "", "kernel whose gradient gives the pressure force"},
+    {"viscosity_kernel", "", "kernel whose Laplacian gives the viscous force"},
+    {"kernel_constants", "", "exact normalisation; laplacian_30: the seed's 2D viscosity Laplacian 30/(πh⁵); "
+                             "3d_in_2d: the 3D constants used in 2D (kernels/kernel.h)"},
+    {"viscosity", "", "μ of seed Eq. (22): for the massless form an effective μ/m, for muller in Pa·s"},
+    {"viscosity_form", "", "massless (the seed's): a_i = μ Σ (v_j − v_i)/ρ_j ∇²W, Eq. (22) divided by m; muller: Müller 2003 "
+                           "Eq. (14), pairwise antisymmetric"},
+    {"gravity", "m/s²", "body acceleration"},
+    {"mass_rule", "", "volume: m = rho0 spacing^dim (seed); lattice: m = rho0 / Σ W over the regular lattice"},
+    // Time stepping
+    {"dt", "s", "time step (seed 2D 0.0016, 3D 0.002); with the cfl rule, the largest"},
+    {"time_step", "", "fixed, or cfl: dt = min(dt, cfl h / (c0 + v_max)) each step"},
+    {"cfl", "", "the CFL factor of the cfl rule"},
+    {"max_velocity", "m/s", "per-component velocity clamp (framework: 10); 0: off"},
+    {"damping", "1/s", "linear drag a −= damping v, only to settle an initial state (hydrostatic tests)"},
+    // Walls
+    {"walls", "", "clamp: the seed's; framework: docs/seed.md#fluid-reference-sph; particles: Akinci et al. "
+                  "2012 with the clamp as a guard (boundary/box_walls.h)"},
+    {"restitution", "", "clamp walls: normal velocity × −restitution (seed: 0 or 0.7)"},
+    {"attenuation", "", "framework walls: velocity attenuation"},
+    {"wall_eps", "m", "framework walls: the band inside the walls the positions are clamped to"},
+    {"boundary_volume", "", "particles walls: lattice: Ψ_b = rho0 / Σ W over the full lattice; akinci: over wall "
+                            "particles only (Akinci 2012 Eq. (4)–(5))"},
+    {"boundary_layers", "", "particles walls: layers of wall particles (0: ceil(h / spacing))"},
+    // Blow-up
+    {"kinetic_limit", "", "blow-up when the kinetic energy exceeds this factor × (initial kinetic + M |g| H + "
+                          "½ M c0²)"},
+    // Memory order
+    {"reorder_every", "steps", "> 0: renumber the fluid particles by grid cell every that many steps (changes "
+                               "the last bits, not the thread-count independence)"},
+    {"reorder_order", "", "morton: cells in Z-order; cells: the grid's own order (x fastest)"},
+};
+
 // Each choice with its table: the names read, listed in errors (ParamReader::get_enum), and
 // their values. The kernels' tables are in kernels/kernel.h, the walls' in boundary/box_walls.h.
 enum class PressureScale { Stiffness, SoundSpeed };  // B of the Tait EOS (eos/tait.h)
 inline const std::vector<std::pair<std::string, PressureScale>> kPressureScales = {
     {"stiffness", PressureScale::Stiffness}, {"sound_speed", PressureScale::SoundSpeed}};
-enum class ViscosityForm { Seed, Muller };
-inline const std::vector<std::pair<std::string, ViscosityForm>> kViscosityForms = {{"seed", ViscosityForm::Seed},
+enum class ViscosityForm { Massless, Muller };
+inline const std::vector<std::pair<std::string, ViscosityForm>> kViscosityForms = {{"massless", ViscosityForm::Massless},
                                                                                    {"muller", ViscosityForm::Muller}};
 enum class MassRule { Volume, Lattice };
 inline const std::vector<std::pair<std::string, MassRule>> kMassRules = {{"volume", MassRule::Volume},
@@ -163,7 +176,7 @@ struct WcsphParams {
   KernelKind viscosity_kernel = KernelKind::Viscosity;
   KernelConstants kernel_constants = KernelConstants::Exact;
   double viscosity = 0.03;
-  ViscosityForm viscosity_form = ViscosityForm::Seed;
+  ViscosityForm viscosity_form = ViscosityForm::Massless;
   std::vector<double> gravity{0.0, -9.8};
   MassRule mass_rule = MassRule::Volume;
 

@@ -56,12 +56,12 @@ d["title"] = "t" * 30000
 write("spec/render--fresnel--title-30000-chars.json", dumps(d))
 
 d = copy.deepcopy(fresnel)
-d["seed"] = "@RAW0@"
-write("spec/render--fresnel--seed-1e999.json", dumps(d, ["1e999"]))
+d["rng_seed"] = "@RAW0@"
+write("spec/render--fresnel--rng_seed-1e999.json", dumps(d, ["1e999"]))
 
 d = copy.deepcopy(fresnel)
-d["seed"] = "@RAW0@"
-write("spec/render--fresnel--seed-2pow64.json", dumps(d, ["18446744073709551616"]))
+d["rng_seed"] = "@RAW0@"
+write("spec/render--fresnel--rng_seed-2pow64.json", dumps(d, ["18446744073709551616"]))
 
 d = copy.deepcopy(whitted)
 d["scales"]["quick"]["params"]["width"] = "@RAW0@"
