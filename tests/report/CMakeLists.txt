@@ -12,3 +12,5 @@ set_tests_properties(report.index_html PROPERTIES LABELS "golden" RUN_SERIAL TRU
 # The cost–accuracy helpers of the report (Pareto front, cheapest setting per error bound).
 add_test(NAME report.cost_accuracy COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cost_accuracy_test.py)
 set_tests_properties(report.cost_accuracy PROPERTIES LABELS "unit")
+add_test(NAME report.read_timings COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/read_timings_test.py)
+set_tests_properties(report.read_timings PROPERTIES LABELS "unit")

@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "euler/grid/field.h"
 #include "euler/grid/linear4.h"
@@ -17,6 +20,12 @@ namespace lumiflow::euler {
 // MonotoneCubic: monotone_cubic_1d per axis; FrameworkCubic: the framework's unmodified
 // framework_cubic_1d, which keeps the period-2 mode (kept to reproduce and measure it).
 enum class Interpolation { Linear, MonotoneCubic, FrameworkCubic };
+// The interpolations by name (the choices of scalar_interpolation; ParamReader::get_enum). The
+// sampling kernels branch on the value once per stencil (advection.h, sample below).
+inline const std::vector<std::pair<std::string, Interpolation>> kInterpolations = {
+    {"monotone_cubic", Interpolation::MonotoneCubic},
+    {"linear", Interpolation::Linear},
+    {"framework_cubic", Interpolation::FrameworkCubic}};
 
 // Continuous lattice coordinate of `x` along `axis`, clamped to [0, size-1]; returns the
 // base index (≤ size-2 when size ≥ 2) and the fraction in [0, 1].

@@ -27,9 +27,7 @@ void SmokeParams::read(ParamReader& r) {
   r.check("max_speed", max_speed <= 1e8, "a blow-up speed of at most 1e8 (above it no blow-up would be caught in time)");
   r.get("serial_cells", serial_cells);
   r.check("serial_cells", serial_cells >= -1, "a cell count, or -1 for the default");
-  r.get_enum("scalar_interpolation", scalar_interpolation,
-             {{"monotone_cubic", Interpolation::MonotoneCubic}, {"linear", Interpolation::Linear},
-              {"framework_cubic", Interpolation::FrameworkCubic}});
+  r.get_enum("scalar_interpolation", scalar_interpolation, kInterpolations);
   if (r.has("advection") || r.documenting()) {
     ParamReader a = r.child("advection");
     advection.read(a);
