@@ -65,6 +65,15 @@ struct FluidState {
     double kinetic = 0.0;
     std::int64_t clamps = 0;
     bool bad = false, out = false;
+    // A chunk's totals added to these; the chunks are added in chunk order, so the kinetic
+    // energy does not depend on the thread count.
+    IntegrateTotals& operator+=(const IntegrateTotals& r) {
+      kinetic += r.kinetic;
+      clamps += r.clamps;
+      bad |= r.bad;
+      out |= r.out;
+      return *this;
+    }
   };
   // The blow-up checks in their order (phase "integrate"); adds the clamps to wall_clamps.
   void check_integrated_state(const IntegrateTotals& totals, std::int64_t step);

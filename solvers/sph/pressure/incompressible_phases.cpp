@@ -89,12 +89,7 @@ void advance_positions(FluidState<Dim>& s, double dt, std::int64_t step) {
     });
     // Chunk sums in chunk order: the kinetic energy does not depend on the thread count.
     Totals sum;
-    for (const Totals& r : chunks) {
-      sum.kinetic += r.kinetic;
-      sum.clamps += r.clamps;
-      sum.bad |= r.bad;
-      sum.out |= r.out;
-    }
+    for (const Totals& r : chunks) sum += r;
     return sum;
   });
   s.check_integrated_state(all, step);

@@ -223,12 +223,7 @@ typename Wcsph<Dim>::IntegrateTotals Wcsph<Dim>::integrate_fused(const BoxWalls<
   });
   // Chunk sums in chunk order: the kinetic energy does not depend on the thread count.
   IntegrateTotals all;
-  for (const IntegrateTotals& r : chunks) {
-    all.kinetic += r.kinetic;
-    all.clamps += r.clamps;
-    all.bad |= r.bad;
-    all.out |= r.out;
-  }
+  for (const IntegrateTotals& r : chunks) all += r;
   return all;
 }
 
