@@ -21,6 +21,7 @@
 #include "app/param_listing.h"
 #include "app/register_solvers.h"
 #include "core/read_file.h"
+#include "harness/artifact.h"
 #include "harness/build_info.h"
 #include "harness/free_cores.h"
 #include "harness/golden.h"
@@ -183,7 +184,10 @@ int thread_count(int requested, char** argv) {
 // incomplete. Exit 1 when any is tampered.
 int cmd_verify(const fs::path& store) {
   if (!fs::is_directory(store)) throw SpecError(store, "", "expected a run store directory, but it does not exist");
-  int complete = 0, tampered = 0, incomplete = 0;
+  // Cases and shared artifacts (<store>/_artifacts/<id>) are counted apart.
+  struct Counts {
+    int complete = 0, tampered = 0, incomplete = 0;
+  } cases, artifacts;
   std::vector<fs::path> dirs;
   for (const auto& experiment : fs::directory_iterator(store)) {
     if (!experiment.is_directory()) continue;
@@ -192,20 +196,24 @@ int cmd_verify(const fs::path& store) {
   }
   std::sort(dirs.begin(), dirs.end());
   for (const auto& d : dirs) {
+    Counts& n = d.parent_path().filename() == kArtifactsDir ? artifacts : cases;
     switch (case_state(d)) {
-      case CaseState::Complete: ++complete; break;
+      case CaseState::Complete: ++n.complete; break;
       case CaseState::Tampered:
-        ++tampered;
+        ++n.tampered;
         std::cout << "TAMPERED   " << d.string() << " (a file differs from its SHA-256 in DONE)\n";
         break;
       case CaseState::Incomplete:
-        ++incomplete;
+        ++n.incomplete;
         std::cout << "incomplete " << d.string() << "\n";
         break;
     }
   }
-  std::cout << fmt::format("{} complete, {} tampered, {} incomplete\n", complete, tampered, incomplete);
-  return tampered ? 1 : 0;
+  std::cout << fmt::format("cases: {} complete, {} tampered, {} incomplete; artifacts: {} complete, {} tampered, {} "
+                           "incomplete\n",
+                           cases.complete, cases.tampered, cases.incomplete, artifacts.complete, artifacts.tampered,
+                           artifacts.incomplete);
+  return cases.tampered + artifacts.tampered ? 1 : 0;
 }
 
 }  // namespace

@@ -283,7 +283,9 @@ TEST(Artifacts, VerifyFindsAnEditedArtifact) {
   const std::string id = loaded[0].cases[0].artifacts.at("reference").id;
   auto [rc, out] = lumiflow_cli("verify --out " + st.options.out_dir.string());
   EXPECT_EQ(rc, 0) << out;
-  EXPECT_NE(out.find("2 complete, 0 tampered"), std::string::npos) << out;
+  EXPECT_NE(out.find("cases: 1 complete, 0 tampered, 0 incomplete; artifacts: 1 complete, 0 tampered"),
+            std::string::npos)
+      << out;
   write_file_atomic(artifact_directory(st.options.out_dir, id) / "metrics.json", "{\"value\": 0.5}\n");
   std::tie(rc, out) = lumiflow_cli("verify --out " + st.options.out_dir.string());
   EXPECT_EQ(rc, 1) << out;
