@@ -14,6 +14,7 @@
 #include <array>
 
 #include "sph/wcsph/wcsph.h"
+#include "tank_scene.h"
 
 namespace lumiflow::sph {
 namespace {
@@ -24,23 +25,9 @@ struct TankResult {
 
 template <int Dim>
 TankResult settle_tank(double width, double height, double spacing, double t_end, bool use_lattice_correction) {
-  WcsphParams p;
-  p.dim = Dim;
-  p.spacing = spacing;
-  p.h = 2 * spacing;
-  p.box_lo.assign(Dim, 0.0);
-  p.box_hi.assign(Dim, width);
-  p.box_hi[1] = 2 * height;
-  std::vector<double> top(Dim, width);
-  top[1] = height;
-  p.blocks = {{std::vector<double>(Dim, 0.0), top, {}}};
-  p.gravity.assign(Dim, 0.0);
-  p.gravity[1] = -9.81;
-  p.walls = WallModel::Particles;
+  WcsphParams p = closed_tank<Dim>(width, height, spacing, 2.0);
   p.pressure_scale = PressureScale::SoundSpeed;
   p.sound_speed = 20.0;
-  p.mass_rule = MassRule::Lattice;
-  p.viscosity_form = ViscosityForm::Muller;
   p.viscosity = 20.0;  // ν = 0.02 m²/s
   p.damping = 10.0;    // 1/s, switched off for the last third of the run
   p.time_step = TimeStepRule::Cfl;

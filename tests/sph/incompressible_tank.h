@@ -12,6 +12,7 @@
 
 #include "sph/dfsph/dfsph.h"
 #include "sph/iisph/iisph.h"
+#include "tank_scene.h"
 
 namespace lumiflow::sph {
 
@@ -27,23 +28,9 @@ inline std::unique_ptr<SphSolver<Dim>> make(Method m, const WcsphParams& p, cons
 // of `height` at rest, wall particles, lattice mass rule, Müller viscosity.
 template <int Dim>
 WcsphParams tank(double width, double height, double spacing, double h_ratio, KernelKind kernel) {
-  WcsphParams p;
-  p.dim = Dim;
-  p.spacing = spacing;
-  p.h = h_ratio * spacing;
-  p.box_lo.assign(Dim, 0.0);
-  p.box_hi.assign(Dim, width);
-  p.box_hi[1] = 2 * height;
-  std::vector<double> top(Dim, width);
-  top[1] = height;
-  p.blocks = {{std::vector<double>(Dim, 0.0), top, {}}};
-  p.gravity.assign(Dim, 0.0);
-  p.gravity[1] = -9.81;
-  p.walls = WallModel::Particles;
-  p.mass_rule = MassRule::Lattice;
+  WcsphParams p = closed_tank<Dim>(width, height, spacing, h_ratio);
   p.density_kernel = kernel;
   p.pressure_kernel = kernel;
-  p.viscosity_form = ViscosityForm::Muller;
   p.viscosity = 1.0;
   p.time_step = TimeStepRule::Cfl;
   p.dt = 2e-3;
