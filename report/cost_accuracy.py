@@ -33,6 +33,17 @@ def pareto_front(times, errors) -> list[bool]:
     return on
 
 
+def study_columns(case, study: dict) -> dict:
+    """The columns every study's table has for one case: its time (median, min and max of the
+    study's declared timing), its error (the study's declared metric) and whether it is the seed's
+    setting (every key of the study's `seed` has the seed's value in the case's sweep; a study
+    that names no seed setting has none)."""
+    t, t_min, t_max = case.timing(study["time"])
+    seed = study.get("seed", {})
+    return {"time": t, "time min": t_min, "time max": t_max, "error": case.metrics[study["error"]],
+            "seed": bool(seed) and all(case.sweep.get(k) == v for k, v in seed.items())}
+
+
 def cheapest(df: pd.DataFrame, bounds, time: str = "time", error: str = "error", label: str = "setting") -> pd.DataFrame:
     """One row per error bound ε: the fastest setting whose error is ≤ ε, its time and error, or
     "none reaches it" when no setting does."""

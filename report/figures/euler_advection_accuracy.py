@@ -3,6 +3,8 @@ interpolations and resolutions, one front per profile, with the seed's setting s
 import numpy as np
 import pandas as pd
 
+from cost_accuracy import study_columns
+
 SHORT = {"semi_lagrangian": "SL", "maccormack": "MacCormack", "bfecc": "BFECC",
          "linear": "linear", "monotone_cubic": "cubic", "framework_cubic": "framework cubic"}
 # The convergence plot: colour the scheme, line the interpolation, marker the back-trace.
@@ -13,18 +15,15 @@ MARKERS = {"euler": "o", "rk2": "s"}
 
 def _table(ctx):
     study = ctx.spec["cost_accuracy"]
-    seed = study.get("seed", {})
     rows = []
     for c in ctx.cases:
         s = c.sweep
-        t, t_min, t_max = c.timing(study["time"])
         rows.append({"setting": f'{SHORT[s["advection.scheme"]]}·{s["advection.backtrace"]}·{SHORT[s["interpolation"]]}·{s["resolution"]}²',
                      "method": f'{SHORT[s["advection.scheme"]]} · {s["advection.backtrace"]} · {SHORT[s["interpolation"]]}',
                      "profile": s["profile"], "scheme": s["advection.scheme"], "backtrace": s["advection.backtrace"],
                      "interpolation": s["interpolation"], "resolution": s["resolution"],
-                     "time": t, "time min": t_min, "time max": t_max, "error": c.metrics[study["error"]],
-                     "linf": c.metrics["linf"], "min": c.metrics["min"], "max": c.metrics["max"],
-                     "seed": all(s.get(k) == v for k, v in seed.items())})
+                     **study_columns(c, study),
+                     "linf": c.metrics["linf"], "min": c.metrics["min"], "max": c.metrics["max"]})
     return pd.DataFrame(rows).sort_values(["profile", "method", "resolution"]).reset_index(drop=True)
 
 

@@ -3,21 +3,20 @@ solver and tolerance, with the seed's 50 Jacobi sweeps starred."""
 import numpy as np
 import pandas as pd
 
+from cost_accuracy import study_columns
+
 
 def _table(ctx):
     study = ctx.spec["cost_accuracy"]
-    seed = study.get("seed", {})
     rows = []
     for c in ctx.cases:
         setting = c.sweep["poisson_setting"]
         solver, _, tol = setting.partition(":")
-        t, t_min, t_max = c.timing(study["time"])
         m = c.metrics
         rows.append({"setting": setting, "solver": solver, "tolerance": float(tol) if tol else np.nan,
-                     "time": t, "time min": t_min, "time max": t_max, "error": m[study["error"]],
+                     **study_columns(c, study),
                      "velocity error": m["velocity_error"], "mass error": m["mass_error"],
-                     "worst divergence": m["worst_max_div"], "mean iterations": m["mean_iterations"],
-                     "seed": all(c.sweep.get(k) == v for k, v in seed.items())})
+                     "worst divergence": m["worst_max_div"], "mean iterations": m["mean_iterations"]})
     return pd.DataFrame(rows).sort_values(["solver", "tolerance"], ascending=[True, False]).reset_index(drop=True)
 
 

@@ -3,20 +3,19 @@ and plume height against the time per simulated second."""
 import numpy as np
 import pandas as pd
 
+from cost_accuracy import study_columns
+
 
 def _table(ctx):
     study = ctx.spec["cost_accuracy"]
-    seed = study.get("seed", {})
     rows = []
     for c in ctx.cases:
-        t, t_min, t_max = c.timing(study["time"])
         m = c.metrics
         n = int(round(np.sqrt(m["cells"])))
-        rows.append({"setting": f"{n}²", "refine": c.sweep["refine"], "time": t, "time min": t_min,
-                     "time max": t_max, "error": m[study["error"]], "velocity error": m["velocity_error"],
+        rows.append({"setting": f"{n}²", "refine": c.sweep["refine"], **study_columns(c, study),
+                     "velocity error": m["velocity_error"],
                      "mass": m["mass"], "mass error": m["mass_error"], "plume height": m["plume_height"],
-                     "height error": m["height_error"], "max CFL": m["max_cfl"],
-                     "seed": all(c.sweep.get(k) == v for k, v in seed.items())})
+                     "height error": m["height_error"], "max CFL": m["max_cfl"]})
     return pd.DataFrame(rows).sort_values("refine").reset_index(drop=True)
 
 

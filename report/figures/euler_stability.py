@@ -48,7 +48,6 @@ def build(ctx):
     ax.set_xlabel("Courant number (dt = cfl · h / 200)")
     if norm is not None:
         fig.colorbar(im, ax=ax, label="relative L1 density error")
-    bounded = df[~df.blew_up]
     blown = df[df.blew_up]
     text = f"{len(blown)} of {len(df)} runs blew up"
     if len(blown):

@@ -29,7 +29,7 @@ def build(ctx):
             axes[0, k].imshow(d.clip(0, 1), cmap="gray", vmin=0, vmax=1, interpolation="nearest")
             axes[0, k].set_title(name, fontsize=9); axes[0, k].axis("off")
             diff = np.abs(d - last)
-            im = axes[1, k].imshow(diff, cmap="magma", vmin=0, vmax=max(1e-12, diff.max()), interpolation="nearest")
+            axes[1, k].imshow(diff, cmap="magma", vmin=0, vmax=max(1e-12, diff.max()), interpolation="nearest")
             axes[1, k].set_title(f"|Δρ| vs mgpcg, max {diff.max():.2g}", fontsize=8); axes[1, k].axis("off")
         ctx.figure(fig, "Density at the last step for each solver (top) and its difference from the multigrid-PCG plume "
                         "(bottom). The converged solvers agree to the solver tolerance; the seed's Jacobi gives a visibly "

@@ -1,19 +1,16 @@
 """Path tracing: error against run time over estimators, roulette settings and sample counts, with the front."""
-import numpy as np
 import pandas as pd
+
+from cost_accuracy import study_columns
 
 
 def _table(ctx):
     study = ctx.spec["cost_accuracy"]
-    seed = study.get("seed", {})
     rows = []
     for c in ctx.cases:
-        t, t_min, t_max = c.timing(study["time"])
         rows.append({"setting": f'{c.sweep["estimator"]} · rr {c.sweep["rr"]} · {c.sweep["spp"]} spp',
                      "estimator": c.sweep["estimator"], "rr": c.sweep["rr"], "spp": c.sweep["spp"],
-                     "time": t, "time min": t_min, "time max": t_max, "error": c.metrics[study["error"]],
-                     "rel_mse": c.metrics["rel_mse"], "rays": c.metrics["rays_total"],
-                     "seed": all(c.sweep.get(k) == v for k, v in seed.items())})
+                     **study_columns(c, study), "rel_mse": c.metrics["rel_mse"], "rays": c.metrics["rays_total"]})
     return pd.DataFrame(rows).sort_values(["estimator", "rr", "spp"]).reset_index(drop=True)
 
 

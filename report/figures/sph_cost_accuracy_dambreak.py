@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from cost_accuracy import study_columns
+
 METHOD_KEYS = ["solver", "sound_speed", "stiffness", "time_step", "dt", "cfl", "density_tolerance"]
 
 
@@ -24,15 +26,12 @@ def method_name(sweep: dict) -> str:
 def study_table(ctx, extra=()) -> pd.DataFrame:
     """One row per case: method, spacing, time (median, min, max), error, whether it is the seed's setting."""
     study = ctx.spec["cost_accuracy"]
-    seed = study.get("seed", {})
     rows = []
     for c in ctx.cases:
-        t, t_min, t_max = c.timing(study["time"])
         method = method_name(c.sweep)
         row = {"setting": f"{method} · Δx {c.sweep['spacing']:g}", "method": method, "solver": c.sweep["solver"],
-               "spacing": c.sweep["spacing"], "time": t, "time min": t_min, "time max": t_max,
-               "error": c.metrics[study["error"]], "particles": c.metrics["particles"], "steps": c.metrics["steps"],
-               "seed": all(c.sweep.get(k) == v for k, v in seed.items())}
+               "spacing": c.sweep["spacing"], **study_columns(c, study),
+               "particles": c.metrics["particles"], "steps": c.metrics["steps"]}
         for name in extra:
             row[name] = c.metrics[name]
         rows.append(row)

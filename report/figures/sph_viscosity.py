@@ -4,6 +4,8 @@ import math
 import numpy as np
 import pandas as pd
 
+from cost_accuracy import study_columns
+
 MODELS = ["massless", "muller", "monaghan"]
 NAMES = {"massless": "seed (massless)", "muller": "Müller", "monaghan": "Monaghan"}
 MARK = {"massless": "x", "muller": "o", "monaghan": "^"}
@@ -36,19 +38,15 @@ def _monaghan_lattice(dim, H, eps=0.01):
 
 def _table(ctx):
     study = ctx.spec["cost_accuracy"]
-    seed = study.get("seed", {})
     rows = []
     for c in ctx.cases:
         m, s = c.metrics, c.sweep
-        t, t_min, t_max = c.timing(study["time"])
         rows.append({
             "flow": s["flow"], "model": s["model"], "dim": int(s["dim"]), "cells": int(s["cells"]),
-            "h/s": float(s["h_ratio"]), "spacing": m["spacing"], "error": m[study["error"]],
+            "h/s": float(s["h_ratio"]), "spacing": m["spacing"], **study_columns(c, study),
             "ν_eff/ν": m["nu_ratio"], "ν_eff/ν_model": m["nu_model_ratio"], "no-slip offset (s)": m["wall_offset"],
             "ν_eff, faces (/ν)": m["nu_effective_faces"] / ctx.spec["params"]["nu"], "steps": int(m["steps"]),
-            "time": t, "time min": t_min, "time max": t_max,
             "setting": f'{NAMES[s["model"]]} · {s["flow"]} · {s["dim"]}D H/{s["cells"]} · h = {s["h_ratio"]} s',
-            "seed": all(s.get(k) == v for k, v in seed.items()),
         })
     return pd.DataFrame(rows).sort_values(["flow", "model", "dim", "h/s", "cells"]).reset_index(drop=True)
 

@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from cost_accuracy import cheapest, draw_pareto, pareto_front  # noqa: E402
+from cost_accuracy import cheapest, draw_pareto, pareto_front, study_columns  # noqa: E402
 
 
 class ParetoFront(unittest.TestCase):
@@ -35,6 +35,29 @@ class Cheapest(unittest.TestCase):
         self.assertEqual(list(t["cheapest setting"]), ["b", "c", "none reaches it"])
         self.assertEqual(t["time"].iloc[0], 2.0)
         self.assertTrue(math.isnan(t["time"].iloc[2]))
+
+
+class StudyColumns(unittest.TestCase):
+    class FakeCase:
+        def __init__(self, sweep, metrics, timings):
+            self.sweep, self.metrics, self._timings = sweep, metrics, timings
+
+        def timing(self, name):
+            return self._timings[name]
+
+    def test_time_error_and_seed_from_the_study_declaration(self):
+        study = {"time": "solve_s", "error": "l1", "seed": {"scheme": "sl", "cfl": 4}}
+        seed = self.FakeCase({"scheme": "sl", "cfl": 4, "n": 64}, {"l1": 0.25, "linf": 1.0}, {"solve_s": (2.0, 1.5, 3.0)})
+        other = self.FakeCase({"scheme": "sl", "cfl": 2, "n": 64}, {"l1": 0.125}, {"solve_s": (4.0, 4.0, 4.0)})
+        self.assertEqual(study_columns(seed, study),
+                         {"time": 2.0, "time min": 1.5, "time max": 3.0, "error": 0.25, "seed": True})
+        self.assertFalse(study_columns(other, study)["seed"])  # one seed key differs
+        self.assertFalse(study_columns(other, {"time": "solve_s", "error": "l1"})["seed"])  # no seed declared
+
+    def test_a_missing_error_metric_is_an_error(self):
+        case = self.FakeCase({}, {"l1": 0.1}, {"t": (1.0, 1.0, 1.0)})
+        with self.assertRaises(KeyError):
+            study_columns(case, {"time": "t", "error": "l2"})
 
 
 class Draw(unittest.TestCase):
