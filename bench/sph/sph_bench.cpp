@@ -231,11 +231,16 @@ WcsphParams incompressible(WcsphParams p) {
 }
 
 // threads_override > 0 fixes the thread count; otherwise it is the benchmark's Arg.
+// particle_mass > 0 replaces the scene's particle mass (before the first density pass).
 void run_pressure_steps(benchmark::State& state, PressureSolver kind, const WcsphParams& params,
-                        const PressureSolveParams& solve = {}, int threads_override = 0) {
+                        const PressureSolveParams& solve = {}, int threads_override = 0, double particle_mass = 0) {
   ThreadScope threads(threads_override > 0 ? threads_override : static_cast<int>(state.range(0)));
   const std::unique_ptr<SphSolver<3>> sp = make_pressure_solver<3>(kind, params, solve, 1);
   SphSolver<3>& s = *sp;
+  if (particle_mass > 0) {
+    s.fluid().mass = particle_mass;
+    s.update_density();
+  }
   for (int k = 0; k < 20; ++k) s.step();  // leave the initial lattice (and the first solves)
   const auto before = s.phase_times();
   const double t0 = s.time();
@@ -282,6 +287,19 @@ void BM_DfsphStepDamBreak3DFullWarmStart(benchmark::State& state) {
   q.warm_start_factor = 1.0;
   run_pressure_steps(state, PressureSolver::Dfsph, incompressible(dambreak3d()), q);
 }
+// The constant-density solve over-relaxed (density_relaxation 1.3; the default is 1).
+void BM_DfsphStepDamBreak3DRelaxed(benchmark::State& state) {
+  PressureSolveParams q;
+  q.density_relaxation = 1.3;
+  run_pressure_steps(state, PressureSolver::Dfsph, incompressible(dambreak3d()), q);
+}
+// The particle mass of SPlisHSPlasH (FluidModel::initMasses: m = 0.8 ρ0 (2r)³ with the particle
+// diameter 2r = spacing) in place of the lattice mass rule's ρ0 / Σ W: the sampled column starts
+// at about 0.8 ρ0 and settles into a denser packing.
+void BM_DfsphStepDamBreak3DReferenceMass(benchmark::State& state) {
+  const WcsphParams p = incompressible(dambreak3d());
+  run_pressure_steps(state, PressureSolver::Dfsph, p, {}, 0, 0.8 * p.rho0 * p.spacing * p.spacing * p.spacing);
+}
 // The same dam break sampled coarser (Arg: spacing in mm, h = 2 spacings; one thread): the
 // column is 2a / spacing layers deep, and the iterations of the half warm start grow with it.
 void BM_DfsphStepDamBreak3DSpacing(benchmark::State& state) {
@@ -301,6 +319,8 @@ void BM_IisphStepDamBreak3D100k(benchmark::State& state) {
 }
 BENCHMARK(BM_DfsphStepDamBreak3D)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
 BENCHMARK(BM_DfsphStepDamBreak3DFullWarmStart)->Arg(1)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
+BENCHMARK(BM_DfsphStepDamBreak3DRelaxed)->Arg(1)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
+BENCHMARK(BM_DfsphStepDamBreak3DReferenceMass)->Arg(1)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
 BENCHMARK(BM_DfsphStepDamBreak3DSpacing)->Arg(30)->Arg(40)->ArgName("spacing_mm")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
 BENCHMARK(BM_IisphStepDamBreak3D)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(100);
 BENCHMARK(BM_DfsphStepDamBreak3D100k)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);

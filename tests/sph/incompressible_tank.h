@@ -41,6 +41,9 @@ struct TankResult {
   double rms_speed, compression, max_layer_error;
   int layers;
   double profile_ratio;  // least-squares factor of the layer pressures on the reference profile
+  // The worst layer of the SPH interpolant of the pressure at the particles (Shepard form,
+  // Σ_j V_j p_j W_ij / Σ_j V_j W_ij with V_j = m / ρ_j, the particle itself included).
+  double max_interpolated_layer_error;
 };
 
 template <int Dim>
@@ -72,14 +75,36 @@ TankResult settle(Method method, const WcsphParams& p, const PressureSolveParams
   double area = 1.0;
   for (int a = 0; a < Dim; ++a)
     if (a != 1) area *= p.box_hi[static_cast<std::size_t>(a)] - p.box_lo[static_cast<std::size_t>(a)];
-  std::vector<double> lp(400, 0.0), lref(400, 0.0), ly(400, 0.0);
-  std::vector<int> ln(400, 0);
+  std::vector<double> ref(f.size(), 0.0);
   for (std::size_t i = 0; i < f.size(); ++i) {
     double above = 0;
     for (std::size_t j = 0; j < f.size(); ++j) {
       const double dy = f.x[j][1] - f.x[i][1];
       above += dy > 0.5 * p.spacing ? 1.0 : (dy >= -0.5 * p.spacing ? 0.5 : 0.0);
     }
+    ref[i] = 9.81 * f.mass * above / area;
+  }
+  // The SPH interpolant (Shepard form) of the pressure and, with the same weights, of the
+  // reference: near the floor a neighbourhood is one-sided, and the interpolant of a linear
+  // profile is its value at the neighbourhood's centre, not at the particle.
+  const FluidState<Dim>& st = s->state();
+  std::vector<double> p_interp(f.size(), 0.0), ref_interp(f.size(), 0.0);
+  const double w0 = st.w_density.value(0.0);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double vi = f.mass / f.rho[i] * w0;
+    double sp = vi * p_mean[i], sr = vi * ref[i], sw = vi;
+    for (std::uint32_t j : st.nbr.row(i)) {
+      const double vw = f.mass / f.rho[j] * st.w_density.value(length(f.x[i] - f.x[j]));
+      sp += vw * p_mean[j];
+      sr += vw * ref[j];
+      sw += vw;
+    }
+    p_interp[i] = sp / sw;
+    ref_interp[i] = sr / sw;
+  }
+  std::vector<double> lp(400, 0.0), lpi(400, 0.0), lref(400, 0.0), lrefi(400, 0.0), ly(400, 0.0);
+  std::vector<int> ln(400, 0);
+  for (std::size_t i = 0; i < f.size(); ++i) {
     // Away from the side walls too: a particle next to one has half a neighbourhood there.
     bool near_wall = false;
     for (int a = 0; a < Dim; ++a)
@@ -89,11 +114,13 @@ TankResult settle(Method method, const WcsphParams& p, const PressureSolveParams
     if (near_wall) continue;
     const auto L = static_cast<std::size_t>(std::floor(f.x[i][1] / p.spacing));
     lp[L] += p_mean[i];
-    lref[L] += 9.81 * f.mass * above / area;
+    lpi[L] += p_interp[i];
+    lref[L] += ref[i];
+    lrefi[L] += ref_interp[i];
     ly[L] += f.x[i][1];
     ++ln[L];
   }
-  double worst = 0, pr = 0, rr = 0;
+  double worst = 0, worst_interpolated = 0, pr = 0, rr = 0;
   int layers = 0;
   for (std::size_t L = 0; L < lp.size(); ++L) {
     if (ln[L] == 0) continue;
@@ -101,17 +128,19 @@ TankResult settle(Method method, const WcsphParams& p, const PressureSolveParams
     // Below the free-surface layer (a kernel deficit) and above the wall particles' reach.
     if (y > top - 2 * p.h || y < p.h) continue;
     worst = std::max(worst, std::abs(lp[L] - lref[L]) / lref[L]);
+    worst_interpolated = std::max(worst_interpolated, std::abs(lpi[L] - lrefi[L]) / lrefi[L]);
     pr += lp[L] * lref[L];
     rr += lref[L] * lref[L];
     ++layers;
   }
   const double vrms = std::sqrt(2 * s->kinetic_energy() / (f.mass * static_cast<double>(f.size())));
-  return {vrms, s->mean_compression(), worst, layers, pr / rr};
+  return {vrms, s->mean_compression(), worst, layers, pr / rr, worst_interpolated};
 }
 
 inline void print(const char* name, const TankResult& r) {
   std::printf("%s: rms speed %.2e m/s, mean compression %.3e, pressure profile / reference %.4f, worst layer error %.4f"
-              " (%d layers)\n", name, r.rms_speed, r.compression, r.profile_ratio, r.max_layer_error, r.layers);
+              " (%d layers), interpolated %.4f\n", name, r.rms_speed, r.compression, r.profile_ratio, r.max_layer_error, r.layers,
+              r.max_interpolated_layer_error);
 }
 
 // Cubic spline at h = 2 spacings (S = 1.012 in 2D, 1.020 in 3D on the lattice with the lattice

@@ -1,5 +1,8 @@
 // The 3D hydrostatic tanks of DFSPH and IISPH (1,000 particles); the oracle and the 2D tanks
-// are in incompressible_test.cpp.
+// are in incompressible_test.cpp. The interpolated pressure (Shepard form) is not held to 2 %
+// here: it lies uniformly low in the three layers this column has below the surface layer
+// (DFSPH 3.4 %, IISPH 4.5 % in the worst layer), as the pressure that holds a lattice is
+// ρ0 g (H − y) / S with S = 1.020 for the cubic spline at h = 2 spacings.
 #include <gtest/gtest.h>
 
 #include "incompressible_tank.h"

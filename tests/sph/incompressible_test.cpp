@@ -5,8 +5,11 @@
 //    averages of the pressure over the last 0.1 s, fitted to that profile (least squares), and
 //    each layer within a few per cent (incompressible_tank3d_test.cpp: 3D). On a lattice the pressure
 //    that holds the fluid is ρ0 g (H − y) / S with S = −Σ_j V x_j ∂W/∂x; the cubic spline at
-//    h = 2 spacings has S within 2 % of 1;
-//  - the warm start lowers the iteration counts of a dam break;
+//    h = 2 spacings has S within 2 % of 1. The particles' pressures alternate from layer to layer
+//    as the rows of the settled packing do; the SPH interpolant of the pressure (Shepard form,
+//    against the same interpolant of the reference) is within 2 % in every layer (2D);
+//  - the warm start lowers the iteration counts of a dam break, and so does DFSPH's
+//    over-relaxed constant-density solve;
 //  - a divergence-free initial field (rigid translation, no gravity) stays divergence-free;
 //  - 1 and 2 threads give the same bits (a scene above the parallel grain size);
 //  - a solve stopped by its iteration cap, and a blow-up, are reported with step and phase.
@@ -33,6 +36,7 @@ TEST(IncompressibleHydrostatic, Dfsph2D) {
   const TankResult r = settle<2>(Method::Dfsph, tank<2>(0.4, 0.4, 0.02, 2.0, KernelKind::CubicSpline), q, 1.0);
   print("DFSPH 2D tank", r);
   expect_at_rest(r, q, 0.01, 0.02, 0.06);  // measured 0.0041 m/s, 9.96e-5, 1.0115, 0.042
+  EXPECT_LT(r.max_interpolated_layer_error, 0.02);  // measured 0.0139
 }
 
 TEST(IncompressibleHydrostatic, Iisph2D) {
@@ -40,6 +44,7 @@ TEST(IncompressibleHydrostatic, Iisph2D) {
   const TankResult r = settle<2>(Method::Iisph, tank<2>(0.4, 0.4, 0.02, 2.0, KernelKind::CubicSpline), q, 1.0);
   print("IISPH 2D tank", r);
   expect_at_rest(r, q, 0.01, 0.02, 0.06);  // measured 0.0038 m/s, 9.98e-5, 1.0116, 0.045
+  EXPECT_LT(r.max_interpolated_layer_error, 0.02);  // measured 0.0134
 }
 
 // The 2D dam break of the sph_solvers experiment (a = 0.4 m, 800 particles, cubic spline: with
@@ -66,9 +71,10 @@ struct IterationTotals {
 };
 
 template <int Dim>
-IterationTotals iterations(Method m, const WcsphParams& p, bool warm, int steps) {
+IterationTotals iterations(Method m, const WcsphParams& p, bool warm, int steps, double density_relaxation = 1.0) {
   PressureSolveParams q;
   q.warm_start = warm;
+  q.density_relaxation = density_relaxation;
   q.divergence_tolerance = 1e-4;  // so that the divergence solve iterates in this flow
   q.max_iterations = 1000;
   auto s = make<Dim>(m, p, q);
@@ -92,6 +98,16 @@ TEST(IncompressibleSolvers, WarmStartLowersIterations) {
       EXPECT_LT(warm.divergence, cold.divergence);
     }
   }
+}
+
+// DFSPH's over-relaxed constant-density solve (density_relaxation > 1) needs fewer iterations
+// on the 2D dam break than the paper's unrelaxed one.
+TEST(IncompressibleSolvers, OverRelaxationLowersDensityIterations) {
+  const IterationTotals plain = iterations<2>(Method::Dfsph, dambreak2d(), true, 50);
+  const IterationTotals relaxed = iterations<2>(Method::Dfsph, dambreak2d(), true, 50, 1.3);
+  std::printf("DFSPH, 50 steps of the 2D dam break: density iterations %ld unrelaxed, %ld with relaxation 1.3\n",
+              plain.density, relaxed.density);
+  EXPECT_LT(relaxed.density, plain.density);
 }
 
 // A block moving rigidly, no gravity, no walls in reach: Dρ/Dt = 0 for every particle, so no

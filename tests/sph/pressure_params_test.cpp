@@ -41,6 +41,10 @@ TEST(PressureSolveParams, BadValuesNameTheKey) {
   expect_param_error(s, with({{"solver", "dfsph"}, {"cfl", 1.5}}), "/params/cfl", "CFL number in (0, 1]");
   expect_param_error(s, with({{"solver", "iisph"}, {"omega", 0.0}}), "/params/omega", "relaxation factor in (0, 1]");
   expect_param_error(s, with({{"solver", "iisph"}, {"omega", 1.2}}), "/params/omega", "relaxation factor in (0, 1]");
+  expect_param_error(s, with({{"solver", "dfsph"}, {"density_relaxation", 0.0}}), "/params/density_relaxation",
+                     "relaxation factor in (0, 2)");
+  expect_param_error(s, with({{"solver", "dfsph"}, {"density_relaxation", 2.0}}), "/params/density_relaxation",
+                     "relaxation factor in (0, 2)");
   expect_param_error(s, with({{"solver", "dfsph"}, {"warm_start_factor", 0.0}}), "/params/warm_start_factor",
                      "warm-start fraction in (0, 1]");
   expect_param_error(s, with({{"solver", "dfsph"}, {"warm_start_factor", 1.5}}), "/params/warm_start_factor",

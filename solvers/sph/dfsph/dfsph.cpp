@@ -158,7 +158,8 @@ void Dfsph<Dim>::apply_pressure_velocities() {
 template <int Dim>
 template <class Source>
 int Dfsph<Dim>::jacobi_solve(const char* phase, const Source& source, double error_scale, double k_scale,
-                             double tolerance, int cap, std::vector<double>& kappa, double& error) {
+                             double relaxation, double tolerance, int cap, std::vector<double>& kappa,
+                             double& error) {
   const std::size_t n = s_.fluid.size();
   const double inv_n = 1.0 / static_cast<double>(n);
   // A fraction of the last step's stiffness (warm_start_factor, default half): the iterations
@@ -202,7 +203,7 @@ int Dfsph<Dim>::jacobi_solve(const char* phase, const Source& source, double err
     const double* f = factor_.data();
     for_each_chunk(n, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
-        k[i] = std::max(source_[i], 0.0) * f[i] * k_scale;
+        k[i] = std::max(source_[i], 0.0) * f[i] * k_scale * relaxation;
         kap[i] += k[i] * rho[i];
       }
     });
@@ -213,7 +214,10 @@ int Dfsph<Dim>::jacobi_solve(const char* phase, const Source& source, double err
   return it;
 }
 
-// The constant-density solver: ρ*_i = ρ_i + dt Dρ_i/Dt(v*) towards ρ0; κ_i = (ρ*_i − ρ0)/dt² α_i;
+// The constant-density solver: ρ*_i = ρ_i + dt Dρ_i/Dt(v*) towards ρ0; κ_i = (ρ*_i − ρ0)/dt² α_i
+// (times density_relaxation: the diagonal α_i underestimates the response of the smooth,
+// hydrostatic mode, in which all neighbours push together, so over-relaxing it cuts the
+// iterations; a fluid at rest gets noisier, docs/performance.md#sph-incompressible);
 // error = mean max(ρ*_i − ρ0, 0) / ρ0.
 template <int Dim>
 void Dfsph<Dim>::correct_density_error() {
@@ -223,8 +227,8 @@ void Dfsph<Dim>::correct_density_error() {
   const double* rho = s_.fluid.rho.data();
   const V* v = s_.fluid.v.data();
   auto source = [&](std::size_t i) { return rho[i] + dt * terms.density_rate(i, v) - rho0; };
-  stats_.density_iterations = jacobi_solve("density_solve", source, 1.0 / rho0, 1.0 / (dt * dt), q_.density_tolerance,
-                                           q_.max_iterations, kappa_, stats_.density_error);
+  stats_.density_iterations = jacobi_solve("density_solve", source, 1.0 / rho0, 1.0 / (dt * dt), q_.density_relaxation,
+                                           q_.density_tolerance, q_.max_iterations, kappa_, stats_.density_error);
 }
 
 template <int Dim>
@@ -245,8 +249,9 @@ void Dfsph<Dim>::correct_divergence_error() {
   auto source = [&](std::size_t i) { return terms.density_rate(i, v); };
   const double warm = dt_last_divergence_ > 0 ? 1.0 / dt : 0.0;
   for (double& k : kappa_v_) k *= warm;
-  stats_.divergence_iterations = jacobi_solve("divergence_solve", source, dt / rho0, 1.0 / dt, q_.divergence_tolerance,
-                                              q_.max_divergence_iterations, kappa_v_, stats_.divergence_error);
+  stats_.divergence_iterations = jacobi_solve("divergence_solve", source, dt / rho0, 1.0 / dt, 1.0,
+                                              q_.divergence_tolerance, q_.max_divergence_iterations, kappa_v_,
+                                              stats_.divergence_error);
   // Pressure of the step before κ^v becomes an impulse.
   const std::size_t n = s_.fluid.size();
   for_each_chunk(n, [&](std::size_t b, std::size_t e) {

@@ -22,7 +22,8 @@
 // warm_start each solve begins with the stiffness of the last step, times warm_start_factor
 // (default a half), and zero
 // where the particle is not compressed now (a stale κ would otherwise push it apart; why half:
-// dfsph.cpp, jacobi_solve).
+// dfsph.cpp, jacobi_solve). density_relaxation (default 1, the paper's) scales the
+// constant-density solve's Jacobi increments (dfsph.cpp, correct_density_error).
 // fluid().p keeps the pressure of the step, p_i = ρ_i (κ_i + κ^v_i): each κ is the p/ρ of an
 // acceleration −Σ_j m (κ_i/ρ_i + κ_j/ρ_j) ∇W_ij applied over the step, the form of
 // seed Eq. (20) with p/ρ² = κ/ρ.
@@ -85,11 +86,11 @@ class Dfsph : public SphSolver<Dim> {
 
   // One Jacobi solve (the divergence-free and the constant-density solver): `source(i)` the compression of particle i (≥ 0, from
   // the current velocities), error = error_scale × the mean source. Each iteration adds
-  // κ_i/ρ_i = source_i · factor_i · k_scale and applies v += dt a_p(κ/ρ). `kappa` holds the warm
-  // start on entry (zero: none) and the total κ on exit. Returns the iterations.
+  // κ_i/ρ_i = source_i · factor_i · k_scale · relaxation and applies v += dt a_p(κ/ρ). `kappa`
+  // holds the warm start on entry (zero: none) and the total κ on exit. Returns the iterations.
   template <class Source>
-  int jacobi_solve(const char* phase, const Source& source, double error_scale, double k_scale, double tolerance,
-                   int cap, std::vector<double>& kappa, double& error);
+  int jacobi_solve(const char* phase, const Source& source, double error_scale, double k_scale, double relaxation,
+                   double tolerance, int cap, std::vector<double>& kappa, double& error);
   // Adds dt a_p(k_over_rho_) to the velocities (the pressure terms of the solves).
   void apply_pressure_velocities();
   // source_[i] = source(i) for every particle; returns their sum (chunk sums in chunk order).

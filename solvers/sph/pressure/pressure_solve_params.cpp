@@ -7,6 +7,7 @@ void PressureSolveParams::read_fields(ParamReader& r) {
   r.get("density_tolerance", density_tolerance).get("divergence_tolerance", divergence_tolerance);
   r.get("max_iterations", max_iterations).get("max_divergence_iterations", max_divergence_iterations);
   r.get("warm_start", warm_start).get("warm_start_factor", warm_start_factor).get("omega", omega).get("dt_min", dt_min);
+  r.get("density_relaxation", density_relaxation);
 }
 
 void PressureSolveParams::validate(const ParamReader& r, const WcsphParams& scene) const {
@@ -19,6 +20,8 @@ void PressureSolveParams::validate(const ParamReader& r, const WcsphParams& scen
           "an iteration cap of 1 to 100000");
   r.check("warm_start_factor", warm_start_factor > 0 && warm_start_factor <= 1, "a warm-start fraction in (0, 1]");
   r.check("omega", omega > 0 && omega <= 1, "a relaxation factor in (0, 1]");
+  r.check("density_relaxation", density_relaxation > 0 && density_relaxation < 2,
+          "a relaxation factor in (0, 2)");
   r.check("dt_min", dt_min > 0 && dt_min <= scene.dt, "a positive shortest time step of at most dt");
 }
 

@@ -32,6 +32,8 @@ inline constexpr ParamDoc kPressureSolveDocs[] = {
                        "pressure (IISPH, Ihmsen et al. 2014), scaled by warm_start_factor"},
     {"warm_start_factor", "", "the fraction of the last step's stiffness or pressure a warm start begins with"},
     {"omega", "", "IISPH: relaxation of the Jacobi iteration"},
+    {"density_relaxation", "", "DFSPH: factor of each Jacobi increment of the constant-density solve (1: Bender & "
+                               "Koschier's; above 1 over-relaxes: fewer iterations, a noisier fluid at rest)"},
     {"dt_min", "s", "lower bound of the CFL time step"},
 };
 
@@ -43,6 +45,7 @@ struct PressureSolveParams {
   bool warm_start = true;
   double warm_start_factor = 0.5;
   double omega = 0.5;
+  double density_relaxation = 1.0;
   double dt_min = 1e-5;
 
   // Reads the keys present; does not call finish().
