@@ -21,6 +21,8 @@ add_library(lumiflow_harness
   solver.cpp
   spec.cpp
   store_lock.cpp
+  video/animation_writer.cpp
+  video/video_encoder.cpp
   ${CMAKE_BINARY_DIR}/generated/embedded_schemas.cpp
   ${LUMIFLOW_BUILD_INFO_CPP})
 add_dependencies(lumiflow_harness lumiflow_build_info)

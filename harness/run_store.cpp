@@ -21,6 +21,7 @@
 #include "harness/fields/exr_file.h"
 #include "harness/fields/vdb_file.h"
 #include "harness/fields/vtk_file.h"
+#include "harness/video/animation_writer.h"
 
 namespace lumiflow::harness {
 
@@ -130,6 +131,13 @@ Image display_transform(const Image& in, Display d) {
   return out;
 }
 
+// Whether a case's parameters ask for animation frames (animation_frames above 0): only then
+// does it write the spec's outputs.animations.
+bool animation_frames_asked(const Json& params) {
+  const auto it = params.find("animation_frames");
+  return it != params.end() && it->is_number() && it->get<double>() > 0;
+}
+
 std::vector<std::string> missing_outputs(const Experiment& e, const CaseOutputs& out) {
   std::vector<std::string> missing;
   for (const auto& m : e.metrics)
@@ -191,6 +199,7 @@ std::vector<std::string> write_outputs(const fs::path& dir, const CaseOutputs& o
     if (!entry.variance.empty()) put(name + ".var.pfm", encode_pfm(entry.variance));
   }
   write_fields(fields, out, exr_attributes, put);
+  for (const auto& [name, used] : out.scenes()) put(name + ".json", used.document.dump(2) + "\n");
   return files;
 }
 
@@ -225,6 +234,7 @@ struct Computation {
   int repeat = 1;
   const Experiment* declared = nullptr;  // the outputs a case must produce (none for an artifact)
   const std::map<std::string, StoredArtifact>* artifacts = nullptr;
+  fs::path root;  // the spec root: the manifest's paths are relative to it
 };
 
 struct Computed {
@@ -253,8 +263,19 @@ Computed compute_into(const Computation& comp, const fs::path& final_dir, Json m
     TimingRuns timings;
     CaseOutputs outputs;
     double first_cpu = 0;
+    // The videos (outputs.animations): asked for by the spec, made when the case's
+    // animation_frames is above 0; the first repetition streams its frames to the encoder.
+    const std::vector<std::string> animated =
+        comp.declared && animation_frames_asked(comp.params) ? comp.declared->animations : std::vector<std::string>{};
+    if (!animated.empty() && !program_available("ffmpeg"))
+      throw std::runtime_error(fmt::format(
+          "experiment {} asks for the animation output '{}' (outputs.animations, animation_frames {}), which needs "
+          "ffmpeg: it is not installed (not found on PATH); install it with scripts/install-deps.sh",
+          comp.declared->name, animated.front(), comp.params.at("animation_frames").dump()));
+    AnimationWriter animations(staging, animated, progress_label);
     for (int rep = 0; rep < comp.repeat; ++rep) {
       CaseOutputs this_run;
+      if (rep == 0) this_run.set_animation_sink(&animations);
       progress.start_case(index, total, comp.repeat > 1 ? fmt::format("{} (run {}/{})", progress_label, rep + 1, comp.repeat)
                                                         : progress_label);
       const auto wall0 = std::chrono::steady_clock::now();
@@ -262,7 +283,7 @@ Computed compute_into(const Computation& comp, const fs::path& final_dir, Json m
       {
         ThreadScope scope(threads);
         CaseContext ctx{threads, comp.rng_seed, options.scale, comp.base_dir, this_run, progress, comp.artifacts,
-                        comp.declared ? comp.declared->fields : std::vector<std::string>{}};
+                        comp.declared ? comp.declared->fields : std::vector<std::string>{}, animated};
         ParamReader reader(comp.params, "", comp.base_dir);
         comp.solver.run(reader, ctx);
       }
@@ -296,6 +317,11 @@ Computed compute_into(const Computation& comp, const fs::path& final_dir, Json m
                                                                                         : comp.params.at(key).dump();
     std::vector<std::string> files =
         write_outputs(staging, outputs, comp.declared ? comp.declared->fields : std::vector<std::string>{}, exr_attributes);
+    for (const auto& name : animated)
+      if (!animations.has(name))
+        throw std::runtime_error("the solver did not produce the declared animation " + name +
+                                 " (animation_frames is set, but it gave no frame)");
+    for (const auto& video : animations.finish()) files.push_back(video);
     write_file_atomic(staging / "timings.json", timings.document(comp.repeat, load_before, load_average()).dump(2) + "\n");
     files.push_back("timings.json");
 
@@ -310,6 +336,14 @@ Computed compute_into(const Computation& comp, const fs::path& final_dir, Json m
     manifest["wall_seconds"] = result.wall_seconds;
     manifest["cpu_seconds"] = first_cpu;
     manifest["images"] = images;
+    manifest["animations"] = animations.manifest();
+    // The scenes as the case used them (their files beside this one) and what the spec's
+    // overrides replaced in each.
+    Json scenes = Json::object();
+    for (const auto& [name, used] : outputs.scenes())
+      scenes[name] = {{"file", name + ".json"}, {"source", manifest_path(used.file, comp.root)},
+                      {"overridden", used.overridden}};
+    manifest["scenes"] = scenes;
     manifest["warnings"] = outputs.warnings();
     manifest["build"] = provenance_json();
     write_file_atomic(staging / "manifest.json", manifest.dump(2) + "\n");
@@ -412,7 +446,7 @@ StoredArtifact ArtifactSupply::provide(const Experiment& e, const Artifact& a, c
   };
   try {
     if (!producer) throw std::logic_error("its producer " + a.solver + " is not registered");
-    const Computation comp{*producer, a.params, a.base_dir, a.rng_seed, a.id, 1, nullptr, nullptr};
+    const Computation comp{*producer, a.params, a.base_dir, a.rng_seed, a.id, 1, nullptr, nullptr, root};
     const Computed done = compute_into(comp, dir, std::move(manifest), options_, progress_, index, total,
                                        fmt::format("{} for {}", where, needed_by));
     ++computed_;
@@ -514,7 +548,7 @@ CaseResult run_locked_case(const Experiment& e, const Case& c, const SolverRegis
         {"input_files", deps},
         {"artifacts", used},
     };
-    const Computation comp{*solver, c.params, e.file.parent_path(), e.rng_seed, c.id, repeat, &e, &stored};
+    const Computation comp{*solver, c.params, e.file.parent_path(), e.rng_seed, c.id, repeat, &e, &stored, root};
     const Computed done = compute_into(comp, result.dir, std::move(manifest), options, progress, index, total,
                                        e.name + "/" + c.label);
     result.status = CaseStatus::Computed;

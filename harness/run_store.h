@@ -5,6 +5,10 @@
 //   timings.json   wall/CPU times of phases, over the spec's repetitions (not deterministic;
 //                  format: repeat.h)
 //   <series>.csv   series; <image>.png (for viewing) and <image>.pfm (exact floats)
+//   <name>.mp4     an animation (spec outputs.animations, when animation_frames > 0), encoded
+//                  while the case runs (harness/video/); the manifest's "animations" describes it
+//   scene.json     the scene file as the case used it, after the spec's scene_overrides
+//                  (the manifest's "scenes" names its source and the values replaced)
 //   DONE           written last: the list of files with their SHA-256; a case without it
 //                  is not complete, and one whose files no longer match it was tampered with
 //

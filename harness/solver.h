@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,8 +35,32 @@
 
 namespace lumiflow::harness {
 
+// A scene file as a case used it: its JSON after the spec's overrides, the file it was read
+// from and the values the overrides replaced (core/json_overrides.h: JSON pointer into the
+// scene -> value; empty without overrides).
+struct UsedScene {
+  std::filesystem::path file;
+  Json document;
+  Json overridden = Json::object();
+};
+
 // How an image's values become PNG bytes (the PFM always holds the raw values).
 enum class Display { Linear, Sqrt, Srgb };
+
+// How an animation's frames are played and what they show (the manifest and the report's
+// caption say it).
+struct AnimationStyle {
+  int fps = 30;      // frames per second of the video
+  std::string view;  // what a frame shows ("the particles from the side, coloured by density")
+};
+
+// Where the frames of the animation outputs go while the case runs: the run store's video
+// encoder (harness/video/animation_writer.h), which encodes each frame as it comes.
+class AnimationSink {
+ public:
+  virtual ~AnimationSink() = default;
+  virtual void frame(const std::string& name, const Image& frame, double time, const AnimationStyle& style) = 0;
+};
 
 // Everything a case produces. Metrics, series and images are deterministic results (same
 // bits for any thread count); timings are not, and go to a file of their own.
@@ -58,6 +83,24 @@ class CaseOutputs {
   // frames OpenVDB files `<name>_<k>.vdb`, k = 0, 1, … in the order given.
   void particles(const std::string& name, ParticleFrame frame);
   void grid(const std::string& name, GridFrame frame);
+  // Animation outputs (spec outputs.animations; give frames only when
+  // CaseContext::wants_animation says so): each frame, an RGB image with display values in
+  // [0, 1] as the PNG stills have, at simulated `time`, goes at once to the sink, which makes
+  // the video `<name>.mp4`; nothing is kept here. Without a sink (a repetition after the
+  // first, which makes the same frames) the frames are dropped.
+  void animation_frame(const std::string& name, const Image& frame, double time, const AnimationStyle& style) {
+    check_name(name);
+    if (animation_sink_) animation_sink_->frame(name, frame, time, style);
+  }
+  void set_animation_sink(AnimationSink* sink) { animation_sink_ = sink; }
+  // A scene the case read, as it used it: written as `<name>.json` beside the other outputs
+  // and listed in the manifest under "scenes" (its file, its source, the values overridden).
+  void scene(const std::string& name, UsedScene scene) {
+    check_name(name);
+    for (const char* own : {"manifest", "metrics", "timings"})
+      if (name == own) throw std::invalid_argument("scene output '" + name + "' would replace the case's " + own + ".json");
+    scenes_[name] = std::move(scene);
+  }
 
   struct ImageEntry {
     Image image;
@@ -71,6 +114,7 @@ class CaseOutputs {
   const std::vector<std::string>& warnings() const { return warnings_; }
   const std::map<std::string, std::vector<ParticleFrame>>& particle_frames() const { return particles_; }
   const std::map<std::string, std::vector<GridFrame>>& grid_frames() const { return grids_; }
+  const std::map<std::string, UsedScene>& scenes() const { return scenes_; }
 
  private:
   static void check_name(const std::string& name);
@@ -81,10 +125,12 @@ class CaseOutputs {
   std::vector<std::string> warnings_;
   std::map<std::string, std::vector<ParticleFrame>> particles_;
   std::map<std::string, std::vector<GridFrame>> grids_;
+  AnimationSink* animation_sink_ = nullptr;
+  std::map<std::string, UsedScene> scenes_;
 };
 
 struct CaseContext {
-  int threads = 1;                    // the OpenMP thread count is already set to this
+  int threads = 1;                    // the loops' thread count (core/parallel.h) is already set to this
   std::uint64_t rng_seed = 0;         // base seed of the random number streams (spec key rng_seed)
   std::string scale = "quick";        // "quick" or "full"
   std::filesystem::path spec_dir;     // directory of the spec file
@@ -92,9 +138,14 @@ struct CaseContext {
   Progress& progress;
   const std::map<std::string, StoredArtifact>* artifacts = nullptr;  // by the names the driver gave them
   std::vector<std::string> fields{};  // the field outputs the spec asks for: "exr", "vdb", "vtk"
+  std::vector<std::string> animations{};  // the animation outputs the spec asks for (outputs.animations)
 
   // Whether the spec asks for field output `format`: a driver collects frames only then.
   bool wants(std::string_view format) const { return std::find(fields.begin(), fields.end(), format) != fields.end(); }
+  // Whether the spec asks for animation `name`: a driver renders its frames only then.
+  bool wants_animation(std::string_view name) const {
+    return std::find(animations.begin(), animations.end(), name) != animations.end();
+  }
 
   // The stored outputs of an artifact the parameters declared (artifact.h); throws
   // std::logic_error for a name they did not declare.

@@ -217,7 +217,7 @@ Experiment load_experiment(const fs::path& file) {
   const Json& outputs = e.raw["outputs"];
   // Each output name once (here rather than by the schema's uniqueItems, which compares every
   // pair: a spec of 4,096 names took seconds to validate).
-  for (const char* kind : {"metrics", "series", "images", "fields"}) {
+  for (const char* kind : {"metrics", "series", "images", "fields", "animations"}) {
     std::map<std::string, std::size_t> seen;
     const Json& names = member_or_empty(outputs, kind);
     for (std::size_t i = 0; names.is_array() && i < names.size(); ++i)
@@ -229,6 +229,7 @@ Experiment load_experiment(const fs::path& file) {
   e.series = outputs.value("series", std::vector<std::string>{});
   e.images = outputs.value("images", std::vector<std::string>{});
   e.fields = outputs.value("fields", std::vector<std::string>{});
+  e.animations = outputs.value("animations", std::vector<std::string>{});
   for (std::size_t i = 0; i < e.fields.size(); ++i) {
     const bool built = e.fields[i] == "exr" ? exr_available() : e.fields[i] == "vdb" ? vdb_available() : true;
     if (!built)

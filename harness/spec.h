@@ -38,6 +38,7 @@ struct Experiment {
   Json golden = Json::object();
   std::vector<std::string> metrics, series, images;  // declared outputs
   std::vector<std::string> fields;                   // field outputs asked for: "exr", "vdb", "vtk"
+  std::vector<std::string> animations;               // animation outputs asked for (videos <name>.mp4)
   std::string family() const { return file.parent_path().filename().string(); }
   // Timed repetitions of each case at a scale: scales.<scale>.repeat, else repeat, else 1.
   int repeat_for(const std::string& scale) const;

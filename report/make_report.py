@@ -16,6 +16,7 @@ import hashlib
 import html
 import importlib.util
 import json
+import shutil
 import sys
 import time
 import traceback
@@ -87,6 +88,11 @@ class Case:
 
     def png(self, name: str) -> Path:
         return self.dir / f"{name}.png"
+
+    def videos(self) -> dict[str, dict]:
+        """The case's animations (spec outputs.animations, full scale) whose video is present:
+        name -> the manifest's entry (file, frames, fps, width, height, t_first, t_last, view)."""
+        return {name: a for name, a in self.manifest.get("animations", {}).items() if (self.dir / a["file"]).is_file()}
 
     def pfm(self, name: str) -> np.ndarray:
         return read_pfm(self.dir / f"{name}.pfm")
@@ -189,6 +195,28 @@ class Context:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(Path(source).read_bytes())
         self.entries.append({"kind": "figure", "path": path, "caption": caption})
+
+    def video(self, source: Path, caption: str, width: int | None = None) -> None:
+        """A video of the run store (an animation), copied beside the figures and embedded as a
+        muted, looping <video> with controls."""
+        path = self._next(Path(source).suffix.lstrip(".") or "mp4")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(source, path)
+        self.entries.append({"kind": "video", "path": path, "caption": caption, "width": width, "source": Path(source)})
+
+    def animations(self) -> None:
+        """Every case's videos that the figure module did not embed itself, one figure each,
+        captioned from the manifest with what they show and over which simulated times."""
+        shown = {e["source"].resolve() for e in self.entries if e["kind"] == "video"}
+        for c in self.cases:
+            for name, a in c.videos().items():
+                source = c.dir / a["file"]
+                if source.resolve() in shown:
+                    continue
+                frames, fps = int(a["frames"]), int(a["fps"])
+                self.video(source, f"Animation ({name}) of case {c.label}: {a.get('view', 'the run')}; {frames} frames "
+                                   f"evenly spaced from t = {a['t_first']:.3g} s to {a['t_last']:.3g} s of simulated "
+                                   f"time, played at {fps} frames/s ({frames / fps:.1f} s).", width=int(a["width"]))
 
     def table(self, df: pd.DataFrame, caption: str, float_format: str = "{:.6g}") -> None:
         table_html = df.to_html(index=False, float_format=lambda v: float_format.format(v), border=0, classes="data")
@@ -298,6 +326,7 @@ STYLE = """
 body { font-family: system-ui, "Noto Sans CJK SC", sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
 h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 0.2em; margin-top: 2em; }
 figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figure video { max-width: 100%; height: auto; border: 1px solid #ddd; display: block; }
 figcaption, .caption { font-size: 0.92em; color: #444; margin-top: 0.4em; }
 code { background: #f3f3f3; padding: 0 0.25em; }
 div.table, pre { overflow-x: auto; max-width: 100%; }
@@ -342,7 +371,7 @@ def main() -> int:
         return 0
 
     args.out.mkdir(parents=True, exist_ok=True)
-    for old in (args.out / "figures").glob("*.png"):
+    for old in [*(args.out / "figures").glob("*.png"), *(args.out / "figures").glob("*.mp4")]:
         old.unlink()
     sections, problems, summary, scales_seen = [], [], [], set()
     for spec_path in specs:
@@ -366,6 +395,7 @@ def main() -> int:
                 module.build(ctx)
                 if hasattr(module, "headline"):  # the one-line finding of the summary
                     ctx.headline(module.headline(ctx))
+                ctx.animations()  # full-scale cases' videos the module did not show itself
             except Exception:  # a broken figure must not hide the others; it is reported
                 body.append(f'<pre class="missing">{html.escape(traceback.format_exc())}</pre>')
                 problems.append(f"{name}: figure module failed")
@@ -376,11 +406,18 @@ def main() -> int:
                        f'<td>{html.escape(finding)}</td></tr>')
         provenance = {c.manifest["build"]["git_commit"][:12] + ("+dirty" if c.manifest["build"]["git_dirty"] else "") for c in cases}
         for entry in ctx.entries:
+            # The videos exist at the full scale only: their command runs that.
+            regenerate = command.replace("--scale quick", "--scale full") if entry["kind"] == "video" else command
             caption = (f"{html.escape(entry['caption'])} <br><span class=\"meta\">Reproduces: {html.escape(spec['reproduces'])}. "
-                       f"Experiment: <code>{rel_spec}</code>. Regenerate: <code>{command}</code></span>")
+                       f"Experiment: <code>{rel_spec}</code>. Regenerate: <code>{regenerate}</code></span>")
             if entry["kind"] == "figure":
                 rel = entry["path"].relative_to(args.out)
                 body.append(f'<figure><img src="{rel}" alt="{html.escape(entry["caption"])}"><figcaption>{caption}</figcaption></figure>')
+            elif entry["kind"] == "video":
+                rel = entry["path"].relative_to(args.out)
+                width = f' width="{entry["width"]}"' if entry.get("width") else ""
+                body.append(f'<figure><video controls muted loop playsinline preload="metadata"{width} src="{rel}" '
+                            f'title="{html.escape(entry["caption"])}"></video><figcaption>{caption}</figcaption></figure>')
             else:
                 body.append(f'<div class="table">{entry["html"]}<p class="caption">{caption}</p></div>')
         sections.append(

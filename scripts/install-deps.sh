@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages lumiflow needs, if any is missing (quiet when all are there).
 #   scripts/install-deps.sh            the build's packages, the field outputs' libraries and their
-#                                      readers, and the report's browser check (chromium, CJK fonts)
+#                                      readers, the report's browser check (chromium, CJK fonts) and
+#                                      the animations' encoder (ffmpeg, with ffprobe)
 #   scripts/install-deps.sh --anchors  ... and the optional speed anchors: Embree 3
 #                                      (libembree-dev), which bench/render times against
 #   scripts/install-deps.sh --workflows  ... and the workflow engines the cluster tests run:
@@ -26,6 +27,7 @@ packages=(
   python3 python3-pandas python3-matplotlib python3-scipy
   libopenexr-dev libopenvdb-dev python3-openvdb python3-meshio
   chromium fonts-noto-cjk
+  ffmpeg
 )
 ((anchors)) && packages+=(libembree-dev)
 ((workflows)) && packages+=(snakemake slurmctld slurmd slurm-client munge)

@@ -10,6 +10,7 @@ lumiflow_add_test_suite(lumiflow_euler_unit_tests unit
 lumiflow_add_test_suite(lumiflow_euler_driver_tests unit
   robustness_test.cpp
   cost_accuracy_params_test.cpp
+  scene_overrides_test.cpp
   LINKS lumiflow_euler_drivers)
 lumiflow_add_test_suite(lumiflow_euler_physics_tests physics
   poisson_test.cpp

@@ -14,3 +14,7 @@ foreach(engine snakemake slurm)
                    ${PROJECT_SOURCE_DIR}/experiments/render/roulette.json)
   set_tests_properties(workflow.${engine} PROPERTIES LABELS "slow" TIMEOUT 900)
 endforeach()
+# The animation output: the encoder on synthetic frames read back by ffprobe, and tiny SPH and
+# smoke cases through the lumiflow program (ffmpeg from scripts/install-deps.sh).
+lumiflow_add_test_suite(lumiflow_video_tests unit video_encoder_test.cpp video_run_test.cpp
+  USES_CLI LINKS lumiflow_harness)

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "core/json_file.h"
 #include "harness/progress.h"
 #include "harness/spec.h"
 #include "render/drivers/render_solvers.h"
@@ -309,6 +310,16 @@ TEST(RenderDrivers, SceneOverridesChangeTheRenderAndAreCaseParameters) {
     harness::Progress progress(false);
     harness::CaseContext ctx{1, 0, "quick", kScenes, out, progress};
     render_image_solver().run(r, ctx);
+    // The case keeps the scene it rendered: the file with the override applied.
+    const harness::UsedScene& used = out.scenes().at("scene");
+    EXPECT_EQ(used.file, kScenes / "whitted_cornell.json");
+    Json expected = load_json_file(kScenes / "whitted_cornell.json");
+    if (!overrides.is_null()) {
+      for (Json& m : expected.at("materials"))
+        if (m.at("name") == "Glass") m["ior"] = overrides.at("materials").at("Glass").at("ior");
+    }
+    EXPECT_EQ(used.document, expected);
+    EXPECT_EQ(used.overridden.empty(), overrides.is_null()) << used.overridden.dump();
     return out.metrics().at("mean_radiance");
   };
   const double as_filed = render_mean(nullptr);

@@ -15,8 +15,10 @@
 // kinetic_energy_f, max_div_f, iterations_f; summary metrics; images density_f (2D, RGB,
 // solids green as the framework's renderer) or slice_x_f, slice_y_f, volume_f (3D; the cube
 // green and Lambert-shaded, the grid box's edges grey), and a
-// one-channel raw density_final / slice_final for per-pixel goldens. Timings: seconds per phase,
-// per step, and per thread count.
+// one-channel raw density_final / slice_final for per-pixel goldens; animation `motion` (spec
+// outputs.animations, with animation_frames > 0: density_f's view in 2D, volume_f's in 3D, or
+// slice_x_f's without volume_render, at evenly spaced steps from the first to the last).
+// Timings: seconds per phase, per step, and per thread count.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -34,6 +36,7 @@
 #include "view/volume_render.h"
 #include "euler/smoke/smoke_solver.h"
 #include "euler/smoke/stripes.h"
+#include "harness/video/animation_params.h"
 #include "view/camera_json.h"
 
 namespace lumiflow::euler {
@@ -45,7 +48,7 @@ constexpr ParamDoc kSmokeDriverDocs[] = {
     {"scene", "", "the scene file, experiments/scenes/euler/*.json (smoke/scene.h)"},
     {"steps", "", "time steps"},
     {"frames", "", "steps (1..steps) at which images and frame metrics are written; the last step always is"},
-    {"thread_counts", "", "if given (e.g. [1, 2]): the whole run repeated with each OpenMP thread count; metric "
+    {"thread_counts", "", "if given (e.g. [1, 2]): the whole run repeated with each thread count; metric "
                           "identical_bits says whether all gave the same bits"},
     {"volume_render", "", "3D: also write volume_f, an emission–absorption ray march of the density"},
     {"camera", "", "3D: the volume render's camera, as in the render scenes (view/camera_json.h); absent keys "
@@ -57,19 +60,23 @@ struct SmokeDriverParams {
   int dim = 2;
   Scene<2> scene2;  // the scene of the file's dimension
   Scene<3> scene3;
+  harness::UsedScene used_scene;  // the file as read, for the case's scene.json
   int steps = 200;
   std::vector<int> frames;
   std::vector<int> thread_counts;
   bool volume_render = true;
   VolumeRenderParams volume;  // 3D only
+  harness::AnimationParams animation;  // the video `motion`
   SmokeParams smoke;
 
   void read(ParamReader& r) {
     r.document(kSmokeDriverDocs);
     r.require_path("scene", scene);
+    const Json overrides = read_scene_overrides(r);
     std::optional<SceneFile> file;  // none when documenting: the keys' defaults only
     if (!r.documenting()) {
-      file.emplace(scene, r);
+      file.emplace(scene, overrides, r);
+      used_scene = file->used_scene();
       dim = file->dim();
       scene2 = file->scene2();
       scene3 = file->scene3();
@@ -82,6 +89,8 @@ struct SmokeDriverParams {
     r.check("thread_counts", thread_counts.size() <= 16, "at most 16 thread counts (each repeats the whole run)");
     for (int t : thread_counts) r.check("thread_counts", t >= 1 && t <= 64, "thread counts from 1 to 64");
     if (r.has("camera") || r.documenting()) view::read_camera(r.child("camera"), volume.camera);
+    animation.read(r);
+    r.check("animation_frames", animation.frames <= steps, "at most one frame per step (animation_frames <= steps)");
     smoke.read(r);
     r.finish();
     if (!file) return;
@@ -136,6 +145,9 @@ struct SmokeDriverParams {
     r.estimate_memory("frames", 12 * frame_pixels * static_cast<double>(frames.size()) + 4 * final_pixels,
                       "for the images of " + std::to_string(frames.size()) + " frames");
     r.estimate_memory("steps", (40.0 + (9 + 1 + Dim) * 8) * steps, "for the per-step series");
+    animation.estimate_memory(r, Dim == 2 ? cells
+                                 : volume_render ? double(volume.camera.width) * volume.camera.height
+                                                 : double(sc.size[1]) * sc.size[2]);
   }
 };
 
@@ -177,6 +189,25 @@ Image slice_image_3d(const MacGrid<3>& g, int axis, int at, int channels) {
   return im;
 }
 
+// An animation frame (spec outputs.animations): the view of the still frames, the volume
+// render in 3D (the x-slice without volume_render).
+template <int Dim>
+Image animation_image(const MacGrid<Dim>& g, const SmokeDriverParams& p) {
+  if constexpr (Dim == 2) {
+    (void)p;
+    return density_image_2d(g, 3);
+  } else {
+    return p.volume_render ? volume_image(g, p.volume) : slice_image_3d(g, 0, g.n[0] / 2, 3);
+  }
+}
+
+// What animation_image shows, for the video's caption.
+std::string animation_view(int dim, bool volume_render) {
+  if (dim == 2) return "the smoke density in grey, solids green (the still frames' view, each cell a square of pixels)";
+  return volume_render ? "the volume render of the smoke density through the camera (the still frames' view)"
+                       : "the smoke density in the x-midplane slice, solids green";
+}
+
 template <int Dim>
 struct RunResult {
   std::vector<double> final_density;
@@ -203,6 +234,10 @@ RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, har
   double sum_it = 0, worst_res = 0, worst_div = 0;
   int max_it = 0;
   std::size_t next_frame = 0;
+  const std::vector<int> animation_steps =
+      record && ctx.wants_animation("motion") ? p.animation.steps(p.steps) : std::vector<int>{};
+  const harness::AnimationStyle animation_style{p.animation.fps, animation_view(Dim, p.volume_render)};
+  std::size_t next_animation = 0;
   const Stopwatch run_time;
   for (int s = 1; s <= p.steps; ++s) {
     const StepStats st = solver.step();
@@ -241,6 +276,11 @@ RunResult<Dim> simulate(const SmokeDriverParams& p, const Scene<Dim>& scene, har
           if (p.volume_render) ctx.out.image("volume_" + f, volume_image(g, p.volume));
         }
         ++next_frame;
+      }
+      // The video's frame of this step, drawn as the still frames are.
+      if (next_animation < animation_steps.size() && animation_steps[next_animation] == s) {
+        ctx.out.animation_frame("motion", animation_image(g, p), s * p.smoke.dt, animation_style);
+        ++next_animation;
       }
       ctx.progress.steps(s, p.steps);
     }
@@ -293,6 +333,7 @@ void run_dim(const SmokeDriverParams& p, harness::CaseContext& ctx) {
 }
 
 void run_smoke(const SmokeDriverParams& p, harness::CaseContext& ctx) {
+  ctx.out.scene("scene", p.used_scene);
   dispatch_dim(p.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 

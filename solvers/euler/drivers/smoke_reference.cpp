@@ -117,6 +117,7 @@ struct SmokeRunParams {
   int dim = 2;
   Scene<2> scene2;  // refined
   Scene<3> scene3;
+  harness::UsedScene used_scene;  // the file as read (before refinement), for the case's scene.json
   int refine = 1;
   double time = 0.6;
   double cfl = 0.0;
@@ -129,8 +130,9 @@ struct SmokeRunParams {
   void read(ParamReader& r) {
     r.document(kSmokeRunDocs);
     r.require_path("scene", scene);
+    const Json overrides = read_scene_overrides(r);
     std::optional<SceneFile> file;  // none when documenting
-    if (!r.documenting()) file.emplace(scene, r);
+    if (!r.documenting()) file.emplace(scene, overrides, r);
     r.get_in("refine", refine, 1, 64).get("time", time).get("cfl", cfl).get("cfl_speed", cfl_speed);
     r.get("poisson_setting", poisson_setting);
     r.check("time", time > 0 && time <= 1e6, "a positive simulated time of at most 1e6 s");
@@ -144,6 +146,7 @@ struct SmokeRunParams {
               expectation(kPoissonSettingExpected, problem, r));
     }
     if (!file) return;
+    used_scene = file->used_scene();
     dim = file->dim();
     scene2 = refine_scene(file->scene2(), refine);
     scene3 = refine_scene(file->scene3(), refine);
@@ -319,6 +322,7 @@ void run_state_dim(const StateParams& p, harness::CaseContext& ctx) {
 }
 
 void run_state(const StateParams& p, harness::CaseContext& ctx) {
+  ctx.out.scene("scene", p.used_scene);
   dispatch_dim(p.dim, [&]<int Dim>() { run_state_dim<Dim>(p, ctx); });
 }
 
@@ -393,6 +397,7 @@ void run_vs_reference_dim(const VsReferenceParams& p, harness::CaseContext& ctx)
 }
 
 void run_vs_reference(const VsReferenceParams& p, harness::CaseContext& ctx) {
+  ctx.out.scene("scene", p.used_scene);
   dispatch_dim(p.dim, [&]<int Dim>() { run_vs_reference_dim<Dim>(p, ctx); });
 }
 

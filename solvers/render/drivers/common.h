@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <thread>
@@ -30,7 +31,9 @@ namespace lumiflow::render {
 //
 // `<key>_overrides` replaces values of a .json scene before it is parsed (core/json_overrides.h),
 // so that a sweep can vary one (scene_overrides.materials.Glass.ior); the overrides are case
-// parameters, so they are in the case id and the manifest.
+// parameters, so they are in the case id and the manifest. Given `used`, read_scene also keeps
+// a .json scene as the case uses it (after the overrides), for the case's scene.json
+// (CaseOutputs::scene); a .scn scene has no JSON to keep and leaves it empty.
 inline constexpr ParamDoc kSceneOverrideDocs[] = {
     {"scene_overrides", "", "values of the .json scene replaced, mirroring the file: {\"materials\": {\"Glass\": {\"ior\": 1.2}}} (array items by index or \"name\"); sweep one as scene_overrides.materials.Glass.ior"},
     {"point_scene_overrides", "", "values of point_scene replaced, as scene_overrides"},
@@ -42,13 +45,12 @@ inline Json read_scene_overrides(ParamReader& r, const std::string& key) {
   const std::string overrides_key = key + "_overrides";
   for (std::size_t i = 0; i < std::size(kSceneOverrideDocs); ++i)
     if (kSceneOverrideDocs[i].key == overrides_key) r.document(std::span(kSceneOverrideDocs).subspan(i, 1));
-  Json overrides = Json::object();
-  r.get(overrides_key, overrides);
-  return overrides;
+  return read_json_overrides(r, overrides_key);
 }
 
 inline std::shared_ptr<Scene> read_scene(ParamReader& r, const std::string& key, const std::filesystem::path& file,
-                                         const Json& overrides, bool comma_quirk = true) {
+                                         const Json& overrides, bool comma_quirk = true,
+                                         std::optional<harness::UsedScene>* used = nullptr) {
   const std::string overrides_key = key + "_overrides";
   if (r.documenting()) return std::make_shared<Scene>();  // no file: the keys' defaults only
   if (!overrides.empty() && file.extension() != ".json")
@@ -59,7 +61,7 @@ inline std::shared_ptr<Scene> read_scene(ParamReader& r, const std::string& key,
   o.records = &r;  // the JSON reader estimates what it reads, against the scene file's keys
   try {
     std::shared_ptr<Scene> scene;
-    if (overrides.empty()) {
+    if (overrides.empty() && !(used && file.extension() == ".json")) {
       scene = std::make_shared<Scene>(load_scene(file, o));
     } else {
       Json document;
@@ -68,8 +70,9 @@ inline std::shared_ptr<Scene> read_scene(ParamReader& r, const std::string& key,
       } catch (const ParamError& e) {
         throw SceneError(file.string(), e.pointer(), e.message());
       }
-      apply_json_overrides(document, overrides, r.pointer_of(overrides_key), "the scene " + file.string());
+      Json overridden = apply_json_overrides(document, overrides, r.pointer_of(overrides_key), scene_label(file));
       scene = std::make_shared<Scene>(parse_scene_json(document, file.parent_path(), file.string(), o));
+      if (used) *used = harness::UsedScene{file, std::move(document), std::move(overridden)};
     }
     if (file.extension() == ".scn") {
       double bytes = 0;

@@ -29,6 +29,7 @@ struct DielectricParams {
   int width = 0, height = 0, max_depth = 50;
   double min_weight = 1e-4;
   std::shared_ptr<Scene> loaded;  // the scene as read() found it
+  std::optional<harness::UsedScene> used_scene;  // a .json scene as read, for the case's scene.json
 
   void read(ParamReader& r) {
     r.document(kDielectricDocs);
@@ -39,7 +40,7 @@ struct DielectricParams {
     r.get("min_weight", min_weight);
     r.check("min_weight", min_weight >= 0, "a weight >= 0");
     r.finish();
-    loaded = read_scene(r, "scene", scene, scene_overrides);
+    loaded = read_scene(r, "scene", scene, scene_overrides, true, &used_scene);
     const RenderSettings s = settings();
     check_whitted_tree(r, s.whitted, *loaded);
     estimate_images(r, s, *loaded, 5.0);  // both renders' mean and variance, the difference
@@ -58,6 +59,7 @@ struct DielectricParams {
 
 void run_dielectric(const DielectricParams& p, harness::CaseContext& ctx) {
   RenderSettings s = p.settings();
+  if (p.used_scene) ctx.out.scene("scene", *p.used_scene);
   const Scene scene = take_prepared(p.loaded, s, ctx.out);
   RenderOutput exact = timed_render(scene, s, ctx.rng_seed, ctx.out, "exact_s");
   ctx.progress.steps(1, 2);

@@ -56,6 +56,7 @@ struct CompareParams {
   int width = 0, height = 0, spp = 1, max_depth = 4, ref_spp = 256;
 
   std::shared_ptr<Scene> point_loaded, path_loaded;  // the scenes as read() found them
+  std::optional<harness::UsedScene> point_used, path_used;  // .json scenes as read, for the case's scene.json
 
   const MethodChoice& choice() const { return choice_of(kMethods, method); }
   bool path() const { return choice().integrator == IntegratorKind::Path; }
@@ -70,8 +71,8 @@ struct CompareParams {
     r.get_in("spp", spp, 1, kMaxSamplesPerPixel).get_in("max_depth", max_depth, 0, kMaxDepth);
     r.get_in("ref_spp", ref_spp, 2, kMaxSamplesPerPixel);
     r.finish();
-    point_loaded = read_scene(r, "point_scene", point_scene, point_scene_overrides);
-    path_loaded = read_scene(r, "path_scene", path_scene, path_scene_overrides);
+    point_loaded = read_scene(r, "point_scene", point_scene, point_scene_overrides, true, &point_used);
+    path_loaded = read_scene(r, "path_scene", path_scene, path_scene_overrides, true, &path_used);
     RenderSettings s;
     s.width = width;
     s.height = height;
@@ -103,6 +104,7 @@ void run_compare(const CompareParams& p, harness::CaseContext& ctx) {
   s.width = p.width;
   s.height = p.height;
   const bool path = p.path();
+  if (const auto& used = path ? p.path_used : p.point_used) ctx.out.scene("scene", *used);
   const Scene scene = take_prepared(path ? p.path_loaded : p.point_loaded, s, ctx.out);
   if (!path) {
     s.integrator = p.choice().integrator;

@@ -28,6 +28,7 @@ struct RenderImageParams {
   bool comma_quirk = true;
   RenderSettings settings;
   std::shared_ptr<Scene> loaded;  // the scene as read() found it
+  std::optional<harness::UsedScene> used_scene;  // a .json scene as read, for the case's scene.json
 
   void read(ParamReader& r) {
     r.document(kRenderImageDocs);
@@ -35,7 +36,7 @@ struct RenderImageParams {
     scene_overrides = read_scene_overrides(r, "scene");
     settings.read(r);
     r.finish();
-    loaded = read_scene(r, "scene", scene, scene_overrides, comma_quirk);
+    loaded = read_scene(r, "scene", scene, scene_overrides, comma_quirk, &used_scene);
     if (settings.integrator == IntegratorKind::Whitted) check_whitted_tree(r, settings.whitted, *loaded);
     // The render's mean and variance; then the mean (and the variance) written.
     estimate_images(r, settings, *loaded, settings.spp > 1 ? 2.0 + kImagesWrittenAtOnce : 1.0 + kImagesWrittenAtOnce);
@@ -45,6 +46,7 @@ struct RenderImageParams {
 
 void run_render_image(const RenderImageParams& p, harness::CaseContext& ctx) {
   const Stopwatch load;
+  if (p.used_scene) ctx.out.scene("scene", *p.used_scene);
   const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
   ctx.out.timing("scene_s", load.seconds());
   RenderOutput r = timed_render(scene, p.settings, ctx.rng_seed, ctx.out, "render_s");

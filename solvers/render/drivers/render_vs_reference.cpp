@@ -64,6 +64,7 @@ struct RenderVsReferenceParams {
   int reference_spp = 4096;
   RenderSettings settings;
   std::shared_ptr<Scene> loaded;  // the scene as read() found it
+  std::optional<harness::UsedScene> used_scene;  // a .json scene as read, for the case's scene.json
 
   void read(ParamReader& r) {
     r.document(kRenderVsReferenceDocs);
@@ -87,7 +88,7 @@ struct RenderVsReferenceParams {
     const std::string rr_problem = apply_roulette_setting(rr, settings.path.roulette);
     r.check("rr", rr_problem.empty(), rr_problem);
     r.finish();
-    loaded = read_scene(r, "scene", scene, scene_overrides);
+    loaded = read_scene(r, "scene", scene, scene_overrides, true, &used_scene);
     estimate_images(r, settings, *loaded, 4.0);  // the reference's and the image's mean and variance
   }
 
@@ -102,6 +103,7 @@ struct RenderVsReferenceParams {
 };
 
 void run_render_vs_reference(const RenderVsReferenceParams& p, harness::CaseContext& ctx) {
+  if (p.used_scene) ctx.out.scene("scene", *p.used_scene);
   const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
   // Step 1: the shared reference.
   const RenderOutput ref = stored_reference(ctx);

@@ -39,6 +39,7 @@ struct RouletteStudyParams {
   int ref_spp = 0;
   RenderSettings settings;
   std::shared_ptr<Scene> loaded;  // the scene as read() found it
+  std::optional<harness::UsedScene> used_scene;  // a .json scene as read, for the case's scene.json
 
   void read(ParamReader& r) {
     r.document(kRouletteStudyDocs);
@@ -50,7 +51,7 @@ struct RouletteStudyParams {
     r.check("rr", rr_problem.empty(), rr_problem);
     settings.whitted.roulette = rp;
     r.finish();
-    loaded = read_scene(r, "scene", scene, scene_overrides);
+    loaded = read_scene(r, "scene", scene, scene_overrides, true, &used_scene);
     if (settings.integrator == IntegratorKind::Whitted) check_whitted_tree(r, settings.whitted, *loaded);
     estimate_images(r, settings, *loaded, 4.0);  // the reference's and the image's mean and variance
     estimate_whitted_stack(r, settings);
@@ -70,6 +71,7 @@ struct RouletteStudyParams {
 };
 
 void run_roulette(const RouletteStudyParams& p, harness::CaseContext& ctx) {
+  if (p.used_scene) ctx.out.scene("scene", *p.used_scene);
   const Scene scene = take_prepared(p.loaded, p.settings, ctx.out);
   const bool stochastic = p.stochastic();
   // Step 1: the reference — no roulette, more samples, independent streams (an artifact).

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "core/image.h"
@@ -74,6 +75,23 @@ inline Image render_particles(const SphSolver<3>& s, const view::ParticleRenderP
   sh.box_hi = Vec3{q.box_hi[0], q.box_hi[1], q.box_hi[2]};
   sh.up_axis = s.up_axis();
   return view::splat_spheres(spheres, p.camera, sh).image;
+}
+
+// An animation frame (spec outputs.animations) as the still frames draw the run: the shaded
+// render in 3D when `shaded` (the driver's key "render"), else the side view of render_frame.
+template <int Dim>
+Image animation_frame(const SphSolver<Dim>& s, int longest_side, bool shaded, const view::ParticleRenderParams& p) {
+  if constexpr (Dim == 3)
+    if (shaded) return render_particles(s, p);
+  (void)shaded;
+  (void)p;
+  return render_frame(s, longest_side);
+}
+
+// What animation_frame shows, for the video's caption.
+inline std::string animation_view(int dim, bool shaded) {
+  return dim == 3 && shaded ? "the particles as shaded spheres through the render camera, coloured by density"
+                            : "the particles from the side, coloured by density (the still frames' ramp)";
 }
 
 }  // namespace lumiflow::sph

@@ -12,6 +12,10 @@
 // break's column a height other than 2 dam_a (the column is then passed to the solver as a
 // box and one block, the box and block resolve_geometry builds for a × 2a), and
 // `h_over_spacing` makes the support radius follow the spacing (studies that sweep it).
+//
+// `scene_overrides` replaces values of the scene file before it is read (core/json_overrides.h),
+// so that a sweep can vary a value inside the file (scene_overrides.blocks.0.hi); the overrides
+// are case parameters (in the case id), and the scene as used is a case output (used_scene).
 #pragma once
 #include <fmt/format.h>
 
@@ -22,8 +26,10 @@
 #include <string>
 
 #include "core/json_file.h"
+#include "core/json_overrides.h"
 #include "core/parallel.h"
 #include "core/param_reader.h"
+#include "harness/solver.h"
 #include "sph/scene/dam_column.h"
 #include "sph/wcsph/wcsph_params.h"
 
@@ -36,6 +42,9 @@ inline constexpr ParamDoc kSceneKeyDocs[] = {
     {"scene", "", "a scene file (experiments/scenes/sph/*.json) of WcsphParams keys; the experiment's keys override it"},
     {"dam_height", "m", "dam break: the column's height (Martin & Moyce's n² a; absent: 2 dam_a); the width is dam_a"},
     {"h_over_spacing", "", "> 0: the support radius h is this many spacings (replaces h); 0: h as given"},
+    {"scene_overrides", "", "values of the scene file replaced before it is read, mirroring it: {\"dam_height\": 0.8} or "
+                            "{\"blocks\": {\"0\": {\"hi\": [0.5, 1.0]}}} (array items by index or \"name\"); sweep one as "
+                            "scene_overrides.dam_height"},
 };
 
 // The driver keys of a scene (kSceneKeyDocs), read from the scene file and then the experiment.
@@ -55,8 +64,12 @@ class SceneAndOverrides {
     r.document(kSceneKeyDocs);
     std::filesystem::path scene;
     r.get_path("scene", scene);
+    const Json overrides = read_json_overrides(r, "scene_overrides");
+    r.check("scene_overrides", overrides.empty() || !scene.empty(), "a scene file (key scene) to override");
     if (!scene.empty()) {
-      scene_json_ = std::make_unique<Json>(load_json_file(scene));
+      OverriddenJson loaded = load_json_with_overrides(scene, overrides, r.pointer_of("scene_overrides"));
+      scene_json_ = std::make_unique<Json>(std::move(loaded.document));
+      used_scene_ = harness::UsedScene{scene, *scene_json_, std::move(loaded.overridden)};
       scene_reader_.emplace(*scene_json_, "", scene.parent_path(), scene);
       scene_reader_->share_records_with(r);
       params_.read_fields(*scene_reader_);
@@ -80,6 +93,9 @@ class SceneAndOverrides {
   const DamColumn& dam() const { return dam_; }
   // The reader of each key (the experiment's, or the scene file's when only it sets the key).
   const KeySources& keys() const { return keys_; }
+  // The scene file as the case uses it (after scene_overrides; none without a scene), for the
+  // case's outputs (CaseOutputs::scene).
+  const std::optional<harness::UsedScene>& used_scene() const { return used_scene_; }
 
  private:
   bool set_anywhere(const ParamReader& r, const std::string& key) const {
@@ -119,10 +135,16 @@ class SceneAndOverrides {
   DamColumn dam_;
   std::unique_ptr<Json> scene_json_;  // the scene reader points into it
   std::optional<ParamReader> scene_reader_;
+  std::optional<harness::UsedScene> used_scene_;
   KeySources keys_;
 };
 
 inline WcsphParams read_scene_and_overrides(ParamReader& r) { return SceneAndOverrides(r).params(); }
+
+// Writes the scene a case read (SceneAndOverrides::used_scene) as its scene.json.
+inline void write_used_scene(const std::optional<harness::UsedScene>& used, harness::CaseOutputs& out) {
+  if (used) out.scene("scene", *used);
+}
 
 // Longest list of times (frames, report times, time steps to try) a driver takes: each entry
 // is an image or a metric of the case.

@@ -12,7 +12,9 @@
 // t_end / (cfl h / c0) with the CFL rule) and samples (t_end / sample_every).
 //
 // Outputs: images frame<k> (the side view of frames.h) and, in 3D, render<k> (the shaded
-// render); series `energy` (t, kinetic, density_error, density_max, min_pair, max_height);
+// render); animation `motion` (spec outputs.animations, with animation_frames > 0: the
+// frames' view, the shaded render in 3D, evenly spaced over [0, t_end]);
+// series `energy` (t, kinetic, density_error, density_max, min_pair, max_height);
 // metrics particles, ke_max, energy_gain (ke_max ÷ (initial kinetic + potential energy above
 // the floor); > 1: the scheme created energy), ke_final, time_to_rest, density_error_final, density_max,
 // min_pair_distance (÷ spacing), wall_clamps (particle-steps clamped at a wall), splash_height (highest particle after the first impact,
@@ -43,6 +45,7 @@
 #include "core/parallel.h"
 #include "view/camera_json.h"
 #include "sph/drivers/frames.h"
+#include "harness/video/animation_params.h"
 #include "sph/drivers/particle_output.h"
 #include "sph/drivers/front_reference.h"
 #include "sph/drivers/hydrostatic_probe.h"
@@ -91,10 +94,12 @@ struct WcsphRunParams {
   std::vector<double> report_times;
   std::vector<double> front_T{1.0, 2.0, 3.0};
   DamColumn dam;  // from the scene (SceneAndOverrides::dam)
+  std::optional<harness::UsedScene> used_scene;  // the scene file as read, for the case's scene.json
   std::filesystem::path reference_front;
   FrontTable reference;
   double hydrostatic_average = 0.0;
   bool shaded_render = true;  // key "render"
+  harness::AnimationParams animation;  // the video `motion`
   ParticleRenderParams particles;  // 3D only
   // sph_run only (wcsph_run rejects these keys as unknown):
   bool choose_solver = false;
@@ -105,6 +110,7 @@ struct WcsphRunParams {
     const SceneAndOverrides in(r);
     sim = in.params();
     dam = in.dam();
+    used_scene = in.used_scene();
     r.document(kRunDocs);
     if (choose_solver) {
       r.document(kSolverChoiceDocs);
@@ -119,7 +125,8 @@ struct WcsphRunParams {
     r.get("rest_speed", rest_speed).get("report_times", report_times).get("front_T", front_T);
     r.get_path("reference_front", reference_front).get("hydrostatic_average", hydrostatic_average);
     if (!reference_front.empty() && !r.documenting()) {
-      r.check("reference_front", dam.active(), "a dam break (dam_a > 0) for a measured front");
+      const std::string scene_file = used_scene ? " in the scene " + used_scene->file.string() + " or the spec" : "";
+      r.check("reference_front", dam.active(), "a dam break (dam_a > 0" + scene_file + ") for a measured front");
       try {
         reference = read_front_table(reference_front);
       } catch (const FrontTableError& e) {
@@ -147,6 +154,7 @@ struct WcsphRunParams {
     }
     if (r.has("camera") || r.documenting()) view::read_camera(r.child("camera"), particles.camera);
     r.check("rest_speed", rest_speed > 0, "a positive speed");
+    animation.read(r);
     // Times in ascending order: each is taken when the run first reaches it.
     check_times(r, "frames", frames, 0.0, t_end, "frame times within [0, t_end]");
     check_times(r, "report_times", report_times, 0.0, t_end, "report times within [0, t_end]");
@@ -186,6 +194,8 @@ struct WcsphRunParams {
                                     : 0.0;
     r.estimate_memory("frames", static_cast<double>(frames.size()) * (frame_bytes + render_bytes),
                       "for " + std::to_string(frames.size()) + " frames of " + std::to_string(image_size) + " pixels");
+    animation.estimate_memory(r, sim.dim == 3 && shaded_render ? double(particles.camera.width) * particles.camera.height
+                                                               : double(image_size) * image_size);
     const double samples = std::floor(t_end / sample_every) + 2;
     const double row = 40.0;  // the vector's own 24 bytes and the allocator's 16
     const double per_sample = row + 6 * 8.0 + (dam.active() ? 2 * (row + 2 * 8.0) : 0.0);
@@ -271,6 +281,10 @@ void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
   double compression_sum = 0, compression_max = 0, dt_sum = 0;
   std::int64_t density_iterations = 0, divergence_iterations = 0;
   HydrostaticProbe<Dim> tank(p.hydrostatic_average > 0 ? s.fluid().size() : 0);
+  const std::vector<double> animation_times =
+      ctx.wants_animation("motion") ? p.animation.times(p.t_end) : std::vector<double>{};
+  const harness::AnimationStyle animation_style{p.animation.fps, animation_view(Dim, p.shaded_render)};
+  std::size_t next_animation = 0;
   while (true) {
     const double t = s.time();
     if (t + 1e-12 >= next_sample) {
@@ -283,6 +297,11 @@ void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
       if constexpr (Dim == 3)
         if (p.shaded_render) ctx.out.image("render" + std::to_string(next_frame), render_particles(s, p.particles));
       ++next_frame;
+    }
+    // The video's frames, each when the run first reaches its time.
+    while (next_animation < animation_times.size() && t + 1e-12 >= animation_times[next_animation]) {
+      ctx.out.animation_frame("motion", animation_frame(s, p.image_size, p.shaded_render, p.particles), t, animation_style);
+      ++next_animation;
     }
     if (t >= p.t_end - 1e-12) break;
     s.step();
@@ -363,6 +382,7 @@ void run_dim(const WcsphRunParams& p, harness::CaseContext& ctx) {
 }
 
 void run_wcsph(const WcsphRunParams& p, harness::CaseContext& ctx) {
+  write_used_scene(p.used_scene, ctx.out);
   dispatch_dim(p.sim.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 

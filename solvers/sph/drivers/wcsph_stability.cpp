@@ -36,10 +36,12 @@ struct WcsphStabilityParams {
   WcsphParams sim;
   std::vector<double> dts{0.0005, 0.001, 0.002, 0.004, 0.008};
   double t_end = 0.5;
+  std::optional<harness::UsedScene> used_scene;  // the scene file as read, for the case's scene.json
 
   void read(ParamReader& r) {
     const SceneAndOverrides in(r);
     sim = in.params();
+    used_scene = in.used_scene();
     r.document(kStabilityDocs);
     r.get("dts", dts).get("t_end", t_end);
     r.check("dts", !dts.empty() && std::is_sorted(dts.begin(), dts.end()), "an ascending list of time steps");
@@ -113,6 +115,7 @@ void run_dim(const WcsphStabilityParams& p, harness::CaseContext& ctx) {
 }
 
 void run_stability(const WcsphStabilityParams& p, harness::CaseContext& ctx) {
+  write_used_scene(p.used_scene, ctx.out);
   dispatch_dim(p.sim.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 

@@ -27,10 +27,12 @@ constexpr ParamDoc kThreadsDocs[] = {
 struct WcsphThreadsParams {
   WcsphParams sim;
   int steps = 200, warmup = 20, threads = 2;
+  std::optional<harness::UsedScene> used_scene;  // the scene file as read, for the case's scene.json
 
   void read(ParamReader& r) {
     const SceneAndOverrides in(r);
     sim = in.params();
+    used_scene = in.used_scene();
     const int max_steps = static_cast<int>(kMaxSteps);
     r.document(kThreadsDocs);
     r.get_in("steps", steps, 1, max_steps).get_in("warmup", warmup, 0, max_steps).get_in("threads", threads, 1, 256);
@@ -86,6 +88,7 @@ void run_dim(const WcsphThreadsParams& p, harness::CaseContext& ctx) {
 }
 
 void run_threads(const WcsphThreadsParams& p, harness::CaseContext& ctx) {
+  write_used_scene(p.used_scene, ctx.out);
   dispatch_dim(p.sim.dim, [&]<int Dim>() { run_dim<Dim>(p, ctx); });
 }
 
