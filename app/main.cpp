@@ -21,6 +21,7 @@
 #include "app/param_listing.h"
 #include "app/register_solvers.h"
 #include "core/read_file.h"
+#include "core/thread_pool.h"
 #include "harness/artifact.h"
 #include "harness/build_info.h"
 #include "harness/free_cores.h"
@@ -79,7 +80,7 @@ std::vector<fs::path> expand_spec_args(const std::vector<std::string>& args) {
 }
 
 // The number of threads a case may ask for: far beyond the cores only slows a run down, and
-// OpenMP aborts the process when it cannot create them (about 1,000 here).
+// the thread pool runs at most 256 threads (core/thread_pool.h).
 constexpr int kMaxThreads = 256;
 
 std::string version_string() {
@@ -148,14 +149,13 @@ int cmd_golden(const std::string& action, const std::vector<std::string>& spec_a
   return failures ? 1 : 0;
 }
 
-// The thread count of a run. --threads 0: the cores that no other process keeps busy (see
-// harness/free_cores.h). An explicit count larger than that makes OpenMP's spinning threads
-// compete with the busy process for its core: measured on a 256² plume with a busy loop in
-// another session on one of two cores, two spinning threads took 137-219 s where one took
-// 2.2 s, and two passively waiting threads 2.9 s. OpenMP reads its wait policy when it is
-// loaded, so the program runs itself again with OMP_WAIT_POLICY=passive (unless the user set a
-// policy). Returns the count to use.
-int thread_count(int requested, char** argv, const CoreUse& use) {
+// The thread count of a run whose `jobs` cases run at once. --threads 0: the cores that no
+// other process keeps busy (see harness/free_cores.h). An explicit count is used as given, with
+// a note when its threads (over all the cases at once) outnumber those cores: a loop does not
+// wait for a thread that has not started on it (solvers/core/thread_pool.h), and its waiting
+// threads then sleep instead of spinning, since a spinning thread takes the core from the one
+// it waits for when two share it. Returns the count to use.
+int thread_count(int requested, int jobs, const CoreUse& use) {
   if (requested == 0) {
     if (use.busy > 0)
       std::cerr << fmt::format("note: {} of {} cores are busy with other processes; running on {} thread(s) "
@@ -163,12 +163,13 @@ int thread_count(int requested, char** argv, const CoreUse& use) {
                                use.busy, use.allowed, use.free());
     return use.free();
   }
-  if (requested > use.free() && std::getenv("OMP_WAIT_POLICY") == nullptr) {
-    std::cerr << fmt::format("note: {} thread(s) asked for, but only {} of {} cores are free: waiting threads "
-                             "sleep instead of spinning (OMP_WAIT_POLICY=passive)\n",
-                             requested, use.free(), use.allowed);
-    ::setenv("OMP_WAIT_POLICY", "passive", 1);
-    ::execv("/proc/self/exe", argv);  // only returns when it fails; then run as we are
+  if (requested > 1 && requested * jobs > use.free()) {
+    const std::string asked = jobs > 1 ? fmt::format("{} cases at once with {} thread(s) each", jobs, requested)
+                                       : fmt::format("{} thread(s)", requested);
+    std::cerr << fmt::format("note: {} asked for, but only {} of {} cores are free: waiting threads sleep "
+                             "instead of spinning\n",
+                             asked, use.free(), use.allowed);
+    ThreadPool::set_passive(true);
   }
   return requested;
 }
@@ -263,7 +264,7 @@ int main(int argc, char** argv) {
                   "stale as soon as its process is gone)")
       ->check(CLI::Range(10, 7 * 24 * 3600))
       ->capture_default_str();
-  run->add_flag("--worker", options.worker, "")->group("");  // a worker process of `run --jobs`
+  run->add_flag("--worker", options.worker, "")->group("");  // a worker of `run --jobs`, started anew
 
   auto* validate = app.add_subcommand(
       "validate", "check spec files, every case's parameters, scenes and memory estimates at both scales; run nothing");
@@ -329,11 +330,18 @@ int main(int argc, char** argv) {
     }
     options.lock.when_locked = when_locked == "skip" ? WhenLocked::Skip : WhenLocked::Wait;
     options.lock.stale_after = std::chrono::seconds(stale_lock_seconds);
-    // A worker's threads were chosen by its parent, which set the wait policy.
+    // Several cases at once unless one case or artifact is asked for: by default one per
+    // free core (so one at a time while other processes keep the cores busy: measured on a
+    // loaded 2-core machine, a second worker only added its start-up time), each with
+    // max(1, free cores / jobs) threads.
+    // A worker's threads were chosen by its parent.
     CoreUse use;
+    bool parallel_run = false;
     if ((run->parsed() || golden->parsed()) && !options.worker) {
       use = sample_core_use();
-      options.threads = thread_count(options.threads, argv, use);
+      if (run->parsed() && run->count("--jobs") == 0) jobs = use.free();
+      parallel_run = run->parsed() && jobs > 1 && only_case.empty() && options.only_artifact.empty();
+      options.threads = thread_count(options.threads, parallel_run ? jobs : 1, use);
     }
     const SolverRegistry registry = make_registry();
     if (run->parsed()) {
@@ -347,14 +355,9 @@ int main(int argc, char** argv) {
           return 2;
         }
       }
-      // Several cases at once unless one case or artifact is asked for: by default one per
-      // free core (so one at a time while other processes keep the cores busy: measured on a
-      // loaded 2-core machine, a second worker only added its start-up time), each with
-      // max(1, free cores / jobs) threads.
       const bool threads_given = run->count("--threads") > 0;
-      if (run->count("--jobs") == 0) jobs = use.free();
       RunSummary s;
-      if (jobs > 1 && only_case.empty() && options.only_artifact.empty() && !options.worker) {
+      if (parallel_run) {
         ParallelRun parallel;
         parallel.jobs = jobs;
         parallel.threads_per_case = threads_given ? options.threads : std::max(1, use.free() / jobs);
@@ -366,7 +369,11 @@ int main(int argc, char** argv) {
         if (options.force) parallel.worker_args.push_back("--force");
         s = run_experiments_parallel(loaded, registry, options, parallel, std::cout);
       } else {
-        s = run_experiments(loaded, registry, options, std::cout, only_case);
+        // An artifact's own worker computes it (under --force too), as a serial run does; a
+        // case's worker takes the artifacts its parent computed first.
+        RunOptions here = options;
+        here.worker = options.worker && options.only_artifact.empty();
+        s = run_experiments(loaded, registry, here, std::cout, only_case);
       }
       // A worker's case line says it all (an artifact's worker says why it failed); its parent
       // sums up.

@@ -53,7 +53,10 @@ BENCHMARK(BM_DeterministicSum)->Args({1 << 20, 1})->Args({1 << 20, 2})->ArgNames
 
 // What two threads can give on this machine, as the floor and ceiling of the grid steps'
 // speed-ups (README, "Why the grids do not scale"):
-//  - BM_ForkJoin: one parallel_for of no work, i.e. an OpenMP fork and join;
+//  - BM_ForkJoin: one parallel_for of no work, i.e. one loop handed to the pool and back
+//    (a grid step of 100² opens about 170);
+//  - BM_SmallLoop: one parallel_for over 64 rows of 128 doubles (a coarse multigrid level's
+//    size), the hand-off with a little work in it;
 //  - BM_CoreRoundTrip: one cache line passed to the other core and back (two std::threads
 //    spinning on an atomic), the least any cross-thread hand-off costs;
 //  - BM_StreamingStencil: a 3-point stencil over n doubles, the kind of loop a grid step
@@ -67,6 +70,20 @@ void BM_ForkJoin(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ForkJoin)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond);
+
+void BM_SmallLoop(benchmark::State& state) {
+  lumiflow::ThreadScope threads(static_cast<int>(state.range(0)));
+  constexpr std::ptrdiff_t kRows = 64, kRow = 128;
+  std::vector<double> x(kRows * kRow, 1.0), y(x.size(), 0.0);
+  for (auto _ : state) {
+    lumiflow::parallel_for(kRows, [&](std::ptrdiff_t r) {
+      for (std::ptrdiff_t i = r * kRow; i < (r + 1) * kRow; ++i) y[static_cast<std::size_t>(i)] = 0.5 * x[static_cast<std::size_t>(i)] + 1.0;
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * kRows * kRow);
+}
+BENCHMARK(BM_SmallLoop)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond);
 
 void BM_CoreRoundTrip(benchmark::State& state) {
   alignas(64) std::atomic<std::int64_t> ball{0};

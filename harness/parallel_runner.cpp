@@ -11,7 +11,9 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <set>
@@ -38,6 +40,7 @@ struct Task {
   const Case* c = nullptr;           // null for an artifact
   const Artifact* artifact = nullptr;
   std::string name;                  // "experiment/label" or "_artifacts/<id>"
+  std::string needed_by;             // an artifact's first case to compute, "experiment/label"
   std::vector<std::size_t> needs;    // the artifact tasks it waits for
   std::optional<double> seconds;     // expected wall time, from earlier runs
   double memory_bytes = 0;
@@ -63,6 +66,47 @@ bool runs_before(const Task& a, const Task& b) {
   return a.memory_bytes > b.memory_bytes;
 }
 
+// The threads of this process (/proc/self/status), 0 when it cannot tell.
+int threads_of_this_process() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("Threads:", 0) == 0) return std::atoi(line.c_str() + 8);
+  return 0;
+}
+
+// The task, in the forked worker: what a serial run does for it (runner.cpp), and only that:
+// the parent has already checked the store and cleaned what killed runs left (a worker that
+// cleaned again would remove the directories of siblings that crashed, and log it within its
+// own case). Its log line (a failed artifact's, as "error: ...") goes to stdout, for the
+// parent to read. Returns the worker's exit status.
+int run_task_in_worker(const Task& t, const SolverRegistry& registry, const RunOptions& run_options) {
+  RunOptions options = run_options;
+  options.quiet = true;
+  options.threads = t.threads;
+  // The artifacts a case needs are complete (their tasks ran first); an artifact's own worker
+  // computes it, under --force too, as a serial run does.
+  options.worker = t.c != nullptr;
+  Progress progress(false);
+  ArtifactSupply artifacts(registry, options, std::cout, progress);
+  const Experiment& e = t.experiment->experiment;
+  try {
+    if (!t.c) {
+      artifacts.provide(e, *t.artifact, t.needed_by, 0, 1);
+      return 0;
+    }
+    const CaseResult r = run_case(e, *t.c, registry, options, progress, 0, 1, &artifacts);
+    // The line of a serial run (runner.cpp), which the parent finds by its case.
+    const char* status = r.status == CaseStatus::Computed ? "done   " : r.status == CaseStatus::Skipped ? "skipped" : "FAILED ";
+    std::cout << fmt::format("{} {}/{} [{}] {}\n", status, e.name, t.c->label, t.c->id, r.message);
+    for (const auto& w : r.warnings) std::cout << fmt::format("        warning: {}\n", w);
+    return r.status == CaseStatus::Failed ? 1 : 0;
+  } catch (const std::exception& err) {
+    std::cout << "error: " << err.what() << "\n";
+    return 1;
+  }
+}
+
+// The command line that starts the worker of `t` anew.
 std::vector<std::string> worker_argv(const Task& t, const ParallelRun& parallel) {
   std::vector<std::string> argv = {parallel.program, "run", t.experiment->experiment.file.string()};
   argv.insert(argv.end(), parallel.worker_args.begin(), parallel.worker_args.end());
@@ -72,14 +116,36 @@ std::vector<std::string> worker_argv(const Task& t, const ParallelRun& parallel)
   return argv;
 }
 
-// Starts the worker with its stdout and stderr on a pipe; throws when it cannot.
-void spawn(Task& t, const ParallelRun& parallel) {
-  const std::vector<std::string> args = worker_argv(t, parallel);
+// Starts the worker of `t` with its stdout and stderr on a pipe; throws when it cannot.
+//
+// fork() copies only the calling thread. A child of a process with other threads (the loops'
+// pool, core/thread_pool.h, once a loop has run on several threads; a library's thread pool)
+// finds their mutexes as they were, perhaps held for ever, and the pool's bookkeeping counting
+// threads it does not have. The parent of a parallel run computes nothing itself (it loads and
+// validates the specs, hashes the complete cases, schedules, reads the pipes), so that it keeps
+// one thread; then the child runs its task at once. A parent with threads starts each worker
+// anew with exec instead (`lumiflow run SPEC --case LABEL --worker`, which reads and validates
+// the spec again): loading a spec that asks for EXR or VDB fields loads the field codecs
+// plugin, whose logging library (log4cplus, under OpenVDB) starts a pool of threads.
+void start_worker(Task& t, const std::vector<Task>& tasks, const SolverRegistry& registry, const RunOptions& options,
+                  const ParallelRun& parallel) {
+  const bool in_process = threads_of_this_process() <= 1;
+  if (!in_process && parallel.program.empty())
+    throw std::logic_error(fmt::format(
+        "cannot start the worker of {}: this process runs {} threads, so a forked worker would get only the "
+        "calling one (with the others' locks as they were), and no program to start it anew was given",
+        t.name, threads_of_this_process()));
+  // Prepared before the fork: a child of a process with threads only calls exec.
+  const std::vector<std::string> args = in_process ? std::vector<std::string>{} : worker_argv(t, parallel);
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot create a pipe: ") + std::strerror(errno));
+  // What the parent has buffered would otherwise be written twice, once by the worker.
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
@@ -89,8 +155,20 @@ void spawn(Task& t, const ParallelRun& parallel) {
   if (pid == 0) {
     ::dup2(fds[1], STDOUT_FILENO);
     ::dup2(fds[1], STDERR_FILENO);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
+    if (!in_process) {
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    ::close(fds[0]);
+    ::close(fds[1]);
+    for (const Task& other : tasks)
+      if (other.state == TaskState::Running) ::close(other.fd);
+    const int status = run_task_in_worker(t, registry, options);
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    // Not exit(): the parent's static objects and exit handlers are the parent's to run.
+    ::_exit(status);
   }
   ::close(fds[1]);
   ::fcntl(fds[0], F_SETFL, ::fcntl(fds[0], F_GETFL) | O_NONBLOCK);
@@ -185,9 +263,16 @@ RunSummary run_experiments_parallel(const std::vector<LoadedExperiment>& experim
       continue;
     }
     Task t;
-    t.experiment = planned.needed_by;
     t.artifact = &a;
     t.name = where;
+    // The case a serial run computes it for (its manifest's first_needed_by).
+    for (const auto& l : experiments)
+      for (const auto& c : l.cases)
+        if (!t.experiment && !complete.at(&c) &&
+            std::any_of(c.artifacts.begin(), c.artifacts.end(), [&](const auto& named) { return named.second.id == a.id; })) {
+          t.experiment = &l;
+          t.needed_by = l.experiment.name + "/" + c.label;
+        }
     t.seconds = estimates.artifact_seconds(a);
     t.threads = parallel.threads_per_case;
     artifact_task[a.id] = tasks.size();
@@ -256,7 +341,6 @@ RunSummary run_experiments_parallel(const std::vector<LoadedExperiment>& experim
                                                  tasks.size()));
   }
 
-  if (!std::getenv("OMP_WAIT_POLICY")) ::setenv("OMP_WAIT_POLICY", "passive", 1);  // workers share the cores
   Progress progress(!options.quiet && Progress::stderr_is_terminal());
   std::size_t logged = 0;
   auto flush_log = [&]() {
@@ -295,7 +379,7 @@ RunSummary run_experiments_parallel(const std::vector<LoadedExperiment>& experim
       if (t.state == TaskState::Done || !ready) continue;
       if (t.alone && running > 0) continue;
       if (running > 0 && running_memory + t.memory_bytes > options.limits.max_memory_bytes) continue;
-      spawn(t, parallel);
+      start_worker(t, tasks, registry, options, parallel);
       ++running;
       running_memory += t.memory_bytes;
       alone_running |= t.alone;

@@ -1,6 +1,12 @@
-// `lumiflow run --jobs N`: up to N cases at once, each in a worker process of its own
-// (`lumiflow run SPEC --case LABEL --worker`), so that every case runs exactly as it would
-// alone: its own OpenMP threads, its own CPU clock, the same bits.
+// `lumiflow run --jobs N`: up to N cases at once, each in a worker process of its own, so that
+// every case runs exactly as it would alone: its own threads, its own CPU clock, the same
+// bits; a case that crashes takes only its worker down.
+//
+// A worker is forked from the run's process: the parent has already read and validated every
+// spec and case, so the child runs its task at once. A worker started anew (`lumiflow run SPEC
+// --case LABEL --worker`) spends about 25 ms (docs/performance.md) starting, reading and
+// validating its spec again, as much as a small case takes; only a parent that runs threads
+// starts its workers so (see parallel_runner.cpp).
 //
 // Order of work: the shared artifacts that a case to compute needs come first, then the
 // cases, longest first (the estimate from earlier runs in the store, else the estimated
@@ -24,14 +30,17 @@ struct ParallelRun {
   int jobs = 2;               // cases at once
   int threads_per_case = 1;   // the threads of an ordinary case
   int exclusive_threads = 1;  // the threads of a case that runs alone
-  std::string program;        // the lumiflow binary the workers run
-  // Options every worker gets (--scale, --out, --max-memory, --force, --if-locked ...).
+  // How a process with threads starts its workers anew (see parallel_runner.cpp): the lumiflow
+  // binary, and the options every worker gets (--scale, --out, --max-memory, --force,
+  // --if-locked ...). Without a program such a process cannot run workers.
+  std::string program;
   std::vector<std::string> worker_args;
 };
 
 // A case of a timed study: its spec repeats it at this scale, or it sets its own threads.
 bool runs_alone(const Experiment& e, const Case& c, const std::string& scale);
 
+// Throws std::logic_error when this process runs threads and `parallel` names no program.
 RunSummary run_experiments_parallel(const std::vector<LoadedExperiment>& experiments, const SolverRegistry& registry,
                                     const RunOptions& options, const ParallelRun& parallel, std::ostream& log);
 

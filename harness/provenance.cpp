@@ -2,7 +2,6 @@
 #include <Eigen/Core>
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
-#include <omp.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -48,7 +47,6 @@ Json provenance_json() {
         {"fmt", std::to_string(FMT_VERSION / 10000) + "." + std::to_string(FMT_VERSION / 100 % 100) + "." +
                     std::to_string(FMT_VERSION % 100)},
         {"cli11", CLI11_VERSION},
-        {"openmp", std::to_string(_OPENMP)},
         {"valijson", b.valijson_version},
         {"stb", b.stb_version}}},
   };

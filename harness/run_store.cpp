@@ -414,13 +414,22 @@ StoredArtifact ArtifactSupply::provide(const Experiment& e, const Artifact& a, c
     ++reused_;
     return stored;
   }
+  const bool reuse_complete = !(options_.force && !options_.worker);
+  // A complete artifact never changes (it is renamed into place whole), so it is reused
+  // without its lock: the workers of a parallel run that start together do not queue on it.
+  if (reuse_complete && case_state(dir) == CaseState::Complete) {
+    ready_.insert(a.id);
+    ++reused_;
+    if (!options_.worker) log_ << fmt::format("artifact {} [{}] complete, reused\n", where, a.solver);
+    return stored;
+  }
   fs::create_directories(dir.parent_path());
   // Artifacts are always waited for: the cases that need one cannot run without it.
   LockPolicy wait = options_.lock;
   wait.when_locked = WhenLocked::Wait;
   const auto lock = StoreLock::acquire(artifact_lock_file(options_.out_dir, a.id), wait, log_, "artifact " + where);
   const CaseState state = case_state(dir);
-  if (state == CaseState::Complete && !(options_.force && !options_.worker)) {
+  if (state == CaseState::Complete && reuse_complete) {
     ready_.insert(a.id);
     ++reused_;
     if (!options_.worker) log_ << fmt::format("artifact {} [{}] complete, reused\n", where, a.solver);

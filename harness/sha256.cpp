@@ -94,7 +94,9 @@ std::string sha256_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot open to hash");
   Sha256 h;
-  std::string chunk(1 << 20, '\0');
+  // 64 KiB: reads as fast as larger blocks, and a fresh worker process hashing its inputs and
+  // outputs does not fault in a megabyte of zeroed pages per file.
+  std::string chunk(1 << 16, '\0');
   while (in) {
     in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
     h.update(std::string_view(chunk.data(), static_cast<std::size_t>(in.gcount())));

@@ -91,7 +91,7 @@ class PinnedToCpu {
 };
 
 void BM_Step3DOnCpu(benchmark::State& state) {
-  // One thread opens no OpenMP region (core/parallel.h), so no worker thread is created while
+  // One thread runs every loop inline (core/parallel.h), so no worker thread is created while
   // pinned (a new thread would inherit the one-CPU mask).
   PinnedToCpu pin(static_cast<int>(state.range(0)));
   if (!pin.ok()) {

@@ -8,7 +8,8 @@ add_library(lumiflow_core
   json_overrides.cpp
   param_docs.cpp
   param_reader.cpp
-  read_file.cpp)
+  read_file.cpp
+  thread_pool.cpp)
 target_include_directories(lumiflow_core PUBLIC ${PROJECT_SOURCE_DIR}/solvers)
 target_include_directories(lumiflow_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(lumiflow_core PUBLIC nlohmann_json::nlohmann_json fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen)
+target_link_libraries(lumiflow_core PUBLIC nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Eigen3::Eigen)

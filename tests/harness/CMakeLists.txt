@@ -5,6 +5,8 @@ lumiflow_add_test_suite(lumiflow_harness_tests unit artifact_test.cpp repeat_tes
 lumiflow_add_test_suite(lumiflow_field_tests unit fields_test.cpp LINKS lumiflow_harness lumiflow_field_libraries)
 lumiflow_add_test_suite(lumiflow_harness_parallel_tests unit store_lock_test.cpp parallel_run_test.cpp
   USES_CLI LINKS lumiflow_harness)
+# The parallel runner in the test's own process (its workers are forked from it), with test solvers.
+lumiflow_add_test_suite(lumiflow_parallel_runner_tests unit parallel_runner_test.cpp LINKS lumiflow_harness)
 # The workflow engines on a quick sweep with a shared artifact: Snakemake (workflow/Snakefile and
 # plan's Snakefile), and a single-node Slurm cluster this machine starts (as root). Each
 # installs what it is missing (scripts/install-deps.sh --workflows).

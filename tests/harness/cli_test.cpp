@@ -194,7 +194,7 @@ TEST(Cli, ABusyCoreLowersTheDefaultThreadsAndMakesExtraThreadsWaitPassively) {
   EXPECT_EQ(automatic.status, 0) << automatic.output;
   EXPECT_NE(automatic.output.find("running on 1 thread(s)"), std::string::npos) << automatic.output;
   EXPECT_EQ(forced.status, 0) << forced.output;
-  EXPECT_NE(forced.output.find("OMP_WAIT_POLICY=passive"), std::string::npos) << forced.output;
+  EXPECT_NE(forced.output.find("waiting threads sleep instead of spinning"), std::string::npos) << forced.output;
 }
 
 }  // namespace

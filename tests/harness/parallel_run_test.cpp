@@ -125,6 +125,42 @@ TEST(Jobs, TwoAtOnceGiveTheBitsAndTheLogOfOneAtATime) {
   EXPECT_NE(again.output.find("0 computed, 6 skipped"), std::string::npos) << again.output;
 }
 
+// Loading a spec that asks for EXR fields loads the field codecs plugin, whose logging library
+// starts threads: the run then starts its workers anew instead of forking them in-process.
+TEST(Jobs, ARunWithThreadsStartsItsWorkersAnewWithTheSameBitsAndLog) {
+  const fs::path d = scratch("exr");
+  const fs::path spec = fs::path(LUMIFLOW_SOURCE_DIR) / "experiments" / "render" / "whitted_cornell.json";
+  const Result serial = lumiflow_cli("run " + spec.string() + " --out " + (d / "one").string() + " --jobs 1 --quiet");
+  const Result parallel = lumiflow_cli("run " + spec.string() + " --out " + (d / "two").string() + " --jobs 2 --quiet");
+  ASSERT_EQ(serial.status, 0) << serial.output;
+  ASSERT_EQ(parallel.status, 0) << parallel.output;
+  EXPECT_EQ(case_lines(serial.output), case_lines(parallel.output)) << serial.output << parallel.output;
+  const auto one = result_bits(d / "one");
+  EXPECT_EQ(std::count_if(one.begin(), one.end(), [](const auto& f) { return f.first.ends_with(".exr"); }), 2)
+      << "an OpenEXR image of each case";
+  EXPECT_EQ(one, result_bits(d / "two"));
+}
+
+TEST(Jobs, ForceRecomputesTheSharedArtifactOnceInWorkersStartedAnew) {
+  const fs::path d = scratch("force_exr");
+  const fs::path experiments = fs::path(LUMIFLOW_SOURCE_DIR) / "experiments";
+  Json spec = Json::parse(read_file(experiments / "render" / "roulette.json"));
+  spec.erase("$schema");
+  spec["params"]["scene"] = (experiments / "render" / spec["params"]["scene"].get<std::string>()).lexically_normal().string();
+  spec["outputs"]["fields"] = {"exr"};  // the run then has threads: its workers start anew
+  const fs::path file = d / "render" / "roulette.json";
+  std::ofstream(file) << spec.dump(2);
+  const std::string run = "run " + file.string() + " --out " + (d / "store").string() + " --jobs 2 --quiet";
+  ASSERT_EQ(lumiflow_cli(run).status, 0);
+  const Result forced = lumiflow_cli(run + " --force");
+  ASSERT_EQ(forced.status, 0) << forced.output;
+  const auto lines = case_lines(forced.output);
+  ASSERT_FALSE(lines.empty()) << forced.output;
+  EXPECT_NE(lines.front().find("] computed for roulette"), std::string::npos) << forced.output;
+  EXPECT_EQ(count_lines_starting(forced.output, "artifact "), 1) << forced.output;
+  EXPECT_NE(forced.output.find("8 computed, 0 skipped (complete), 0 failed"), std::string::npos) << forced.output;
+}
+
 TEST(Jobs, AFailedCaseFailsAsInASerialRun) {
   const fs::path d = scratch("failed");
   const fs::path spec = fresnel_sweep(d, 2);

@@ -181,8 +181,8 @@ TEST(ParticleLoops, OwnerFirstChunksCoverEveryChunkOnce) {
       EXPECT_EQ(b, c * chunk);
       EXPECT_EQ(e, std::min(n, (c + 1) * chunk));
       seen[static_cast<std::size_t>(c)]++;
-      by[static_cast<std::size_t>(c)] = omp_get_thread_num();
-      std::this_thread::sleep_for(std::chrono::microseconds(slow && omp_get_thread_num() == 0 ? 1000 : 100));
+      by[static_cast<std::size_t>(c)] = thread_index();
+      std::this_thread::sleep_for(std::chrono::microseconds(slow && thread_index() == 0 ? 1000 : 100));
     });
     for (std::ptrdiff_t c = 0; c < chunks; ++c) ASSERT_EQ(seen[static_cast<std::size_t>(c)].load(), 1) << c;
     std::printf("%s: thread 0 ran %td of %td chunks\n", slow ? "slow thread 0" : "equal threads",

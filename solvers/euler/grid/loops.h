@@ -1,5 +1,5 @@
 // Loops over grid data through core/parallel.h, run on one thread when the work is small:
-// an OpenMP fork/join costs microseconds (milliseconds when the cores are oversubscribed),
+// a parallel loop costs microseconds (milliseconds when the cores are oversubscribed),
 // more than a coarse multigrid level needs. The threshold was measured on the idle 2-core
 // machine (bench/euler): at 8192 cells the seed's 12×36×36 step runs 1.26× faster on 2 threads
 // and 256² 1.33×; at 32768 they lost most of that (1.02×, 1.24×). Smaller 2D grids step on one

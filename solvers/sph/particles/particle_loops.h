@@ -1,26 +1,25 @@
-// Loops over particles through core/parallel.h, run serially below a grain size: forking
-// threads for a loop over a few thousand particles costs more than the loop, and on a busy
-// two-core machine OpenMP's spinning barriers make it many times slower (measured: block2d
-// at 1600 particles, 0.65 µs per particle-step serial, 5.1 µs with 2 spinning threads under
-// load). The choice depends only on n, never on the thread count, and the serial sum uses
-// deterministic_sum's blocking, so the bits are the same for 1 and 2 threads either way.
+// Loops over particles through core/parallel.h, run serially below a grain size: handing a
+// loop over a few thousand particles to other threads costs more than the loop (measured with
+// OpenMP's spinning barriers on a busy two-core machine: block2d at 1600 particles, 0.65 µs
+// per particle-step serial, 5.1 µs with 2 threads). The choice depends only on n, never on the
+// thread count, and the serial sum uses deterministic_sum's blocking, so the bits are the same
+// for 1 and 2 threads either way.
 //
 // The passes of a step go through for_each_particle_chunk: fixed chunks (a function of n
 // only), each thread first works through its own contiguous share of them and then takes
-// chunks from the end of the other threads' shares. Why (measured on the 2-core machine,
-// bench/sph): the two cores' speeds differ by up to 40 % for minutes at a time (another
-// machine's load on the host), so equal static halves wait for the slower core; dynamic
-// scheduling balances but hands chunks out in random order, so the particles a core writes
-// in one pass were read by the other core in the previous one and every cache line moves
-// (the integrate pass took 2.3× longer with 2 threads than with 1). The owner-first order
-// keeps a particle on the same core in every pass unless that core falls behind.
+// chunks from the end of the other threads' shares (the pool's order, core/thread_pool.h).
+// Why (measured on the 2-core machine, bench/sph): the two cores' speeds differ by up to 40 %
+// for minutes at a time (another machine's load on the host), so equal static halves wait for
+// the slower core; dynamic scheduling balances but hands chunks out in random order, so the
+// particles a core writes in one pass were read by the other core in the previous one and every
+// cache line moves (the integrate pass took 2.3× longer with 2 threads than with 1). The
+// owner-first order keeps a particle on the same core in every pass unless that core falls
+// behind.
 #pragma once
-#include <omp.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -56,40 +55,11 @@ template <class F>
 void for_each_particle_chunk(std::ptrdiff_t n, std::ptrdiff_t chunk, F&& f) {
   const std::ptrdiff_t chunks = (n + chunk - 1) / chunk;
   auto run = [&](std::ptrdiff_t c) { f(c, c * chunk, std::min(n, (c + 1) * chunk)); };
-  if (n < kParallelGrain || omp_get_max_threads() == 1) {
+  if (n < kParallelGrain || single_threaded()) {
     for (std::ptrdiff_t c = 0; c < chunks; ++c) run(c);
     return;
   }
-  // Each thread's share [front, back) of the chunks in one word, so that the owner (taking the
-  // front) and a thief (taking the back) agree by compare-and-swap on who gets a chunk.
-  struct alignas(64) Share {
-    std::atomic<std::uint64_t> range;
-  };
-  const int nt = omp_get_max_threads();
-  std::vector<Share> shares(static_cast<std::size_t>(nt));
-  for (int t = 0; t < nt; ++t) {
-    const std::uint64_t b = static_cast<std::uint64_t>(chunks * t / nt), e = static_cast<std::uint64_t>(chunks * (t + 1) / nt);
-    shares[static_cast<std::size_t>(t)].range.store(b | (e << 32), std::memory_order_relaxed);
-  }
-  auto take = [&](int t, bool front) -> std::ptrdiff_t {
-    std::atomic<std::uint64_t>& r = shares[static_cast<std::size_t>(t)].range;
-    std::uint64_t v = r.load(std::memory_order_relaxed);
-    while (true) {
-      const std::uint64_t b = v & 0xffffffffu, e = v >> 32;
-      if (b >= e) return -1;
-      const std::uint64_t next = front ? (b + 1) | (e << 32) : b | ((e - 1) << 32);
-      if (r.compare_exchange_weak(v, next, std::memory_order_acq_rel, std::memory_order_relaxed))
-        return static_cast<std::ptrdiff_t>(front ? b : e - 1);
-    }
-  };
-  // A thread the runtime does not start leaves its share to the thieves.
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
-    for (std::ptrdiff_t c; (c = take(t, true)) >= 0;) run(c);
-    for (int k = 1; k < nt; ++k)
-      for (std::ptrdiff_t c; (c = take((t + k) % nt, false)) >= 0;) run(c);
-  }
+  lumiflow::detail::run_chunks(chunks, run);
 }
 
 // The passes of a step run over the chunks of the neighbour rows (particle_chunk), owner first:
@@ -110,19 +80,24 @@ inline bool any_set(const std::vector<std::uint8_t>& flags) {
   return std::find(flags.begin(), flags.end(), std::uint8_t{1}) != flags.end();
 }
 
-// One parallel region for a multi-pass loop over n particles (fewer fork/joins than one
+// One team of threads for a multi-pass loop over n particles (fewer hand-offs than one
 // parallel_for per pass): f(t, nt) runs on each of the nt threads of the team, which split the
-// work with team_slice and synchronise with team_barrier. Below the grain size the team is
-// one thread. The caller keeps the results independent of nt (e.g. the counting sort).
+// work with team_slice and synchronise with team_barrier. The team is the threads that join
+// at once (core/thread_pool.h: a thread that is late is not waited for, so nt may be less
+// than max_threads()); below the grain size it is one thread. The caller keeps the results
+// independent of nt (e.g. the counting sort).
 template <class F>
 void particle_team(std::ptrdiff_t n, F&& f) {
-#pragma omp parallel if (n >= kParallelGrain)
-  f(omp_get_thread_num(), omp_get_num_threads());
+  if (n < kParallelGrain || single_threaded()) {
+    f(0, 1);
+    return;
+  }
+  ThreadPool::instance().run_team(
+      max_threads(), [](void* g, int t, int nt) { (*static_cast<std::remove_reference_t<F>*>(g))(t, nt); },
+      const_cast<void*>(static_cast<const void*>(&f)));
 }
 
-inline void team_barrier() {
-#pragma omp barrier
-}
+inline void team_barrier() { ThreadPool::team_barrier(); }
 
 // The static slice [b, e) of [0, n) of thread t of nt (contiguous, sizes differing by ≤ 1).
 inline std::pair<std::ptrdiff_t, std::ptrdiff_t> team_slice(std::ptrdiff_t n, int t, int nt) {
