@@ -36,6 +36,30 @@ Scene<Dim> refine_scene(const Scene<Dim>& s, int r) {
   return out;
 }
 
+// Each coarse sample of size n: the mean of the block of fine samples at coarse·r, `block`
+// samples per axis, added in the order of the block's linear index.
+template <int Dim>
+Field<Dim> average_blocks(const Field<Dim>& fine, const IVec<Dim>& n, const IVec<Dim>& block, int r) {
+  Field<Dim> coarse(n, fine.offset);
+  const std::ptrdiff_t samples = volume<Dim>(block);
+  const double inv = 1.0 / static_cast<double>(samples);
+  for (std::ptrdiff_t id = 0; id < coarse.count(); ++id) {
+    const IVec<Dim> c = coarse.coord(id);
+    double sum = 0;
+    for (std::ptrdiff_t k = 0; k < samples; ++k) {
+      IVec<Dim> f;
+      std::ptrdiff_t rest = k;
+      for (int a = 0; a < Dim; ++a) {
+        f[a] = c[a] * r + static_cast<int>(rest % block[a]);
+        rest /= block[a];
+      }
+      sum += fine(f);
+    }
+    coarse.data[static_cast<std::size_t>(id)] = sum * inv;
+  }
+  return coarse;
+}
+
 // fine (n·r samples per axis of a cell field) → coarse (n per axis).
 template <int Dim>
 Field<Dim> restrict_cells(const Field<Dim>& fine, int r) {
@@ -44,24 +68,7 @@ Field<Dim> restrict_cells(const Field<Dim>& fine, int r) {
     if (fine.size[a] % r != 0) throw std::invalid_argument("restrict_cells: size not a multiple of the factor");
     n[a] = fine.size[a] / r;
   }
-  Field<Dim> coarse(n, fine.offset);
-  const IVec<Dim> block(r);
-  const double inv = 1.0 / static_cast<double>(volume<Dim>(block));
-  for (std::ptrdiff_t id = 0; id < coarse.count(); ++id) {
-    const IVec<Dim> c = coarse.coord(id);
-    double sum = 0;
-    for (std::ptrdiff_t k = 0; k < volume<Dim>(block); ++k) {
-      IVec<Dim> f;
-      std::ptrdiff_t rest = k;
-      for (int a = 0; a < Dim; ++a) {
-        f[a] = c[a] * r + static_cast<int>(rest % r);
-        rest /= r;
-      }
-      sum += fine(f);
-    }
-    coarse.data[static_cast<std::size_t>(id)] = sum * inv;
-  }
-  return coarse;
+  return average_blocks(fine, n, IVec<Dim>(r), r);
 }
 
 // The faces of `axis`: fine has n[axis]·r + 1 samples along it and n[b]·r along the others.
@@ -73,26 +80,9 @@ Field<Dim> restrict_faces(const Field<Dim>& fine, int axis, int r) {
     if (cells % r != 0) throw std::invalid_argument("restrict_faces: size not a multiple of the factor");
     n[a] = cells / r + (a == axis ? 1 : 0);
   }
-  Field<Dim> coarse(n, fine.offset);
   IVec<Dim> block(r);
-  block[axis] = 1;
-  const double inv = 1.0 / static_cast<double>(volume<Dim>(block));
-  for (std::ptrdiff_t id = 0; id < coarse.count(); ++id) {
-    const IVec<Dim> c = coarse.coord(id);
-    double sum = 0;
-    for (std::ptrdiff_t k = 0; k < volume<Dim>(block); ++k) {
-      IVec<Dim> f;
-      std::ptrdiff_t rest = k;
-      for (int a = 0; a < Dim; ++a) {
-        const int off = static_cast<int>(rest % block[a]);
-        rest /= block[a];
-        f[a] = c[a] * r + off;
-      }
-      sum += fine(f);
-    }
-    coarse.data[static_cast<std::size_t>(id)] = sum * inv;
-  }
-  return coarse;
+  block[axis] = 1;  // a coarse face is the mean of the fine faces on it
+  return average_blocks(fine, n, block, r);
 }
 
 // Height of the smoke's centre of mass above the floor, ∫ρ z dV / ∫ρ dV (0 without smoke).
