@@ -338,6 +338,16 @@ table.data.summary th, table.data.summary td { text-align: left; vertical-align:
 """
 
 
+def regenerate_command(rel_spec, case_scales: set, kind: str) -> str:
+    """The command (HTML-escaped) that regenerates a figure, table or video: the run at the scale
+    its cases ran at (quick when they mix scales), then the report. Videos exist at the full
+    scale only, so theirs runs that."""
+    scale = next(iter(case_scales)) if len(case_scales) == 1 and None not in case_scales else "quick"
+    if kind == "video":
+        scale = "full"
+    return f"build/bin/lumiflow run {rel_spec} --scale {scale} &amp;&amp; /usr/bin/python3 report/make_report.py"
+
+
 def scale_banner(scales: set[str]) -> str:
     """A warning at the top naming the scale the results come from."""
     if scales == {"full"}:
@@ -406,8 +416,7 @@ def main() -> int:
                        f'<td>{html.escape(finding)}</td></tr>')
         provenance = {c.manifest["build"]["git_commit"][:12] + ("+dirty" if c.manifest["build"]["git_dirty"] else "") for c in cases}
         for entry in ctx.entries:
-            # The videos exist at the full scale only: their command runs that.
-            regenerate = command.replace("--scale quick", "--scale full") if entry["kind"] == "video" else command
+            regenerate = regenerate_command(rel_spec, scale, entry["kind"])
             caption = (f"{html.escape(entry['caption'])} <br><span class=\"meta\">Reproduces: {html.escape(spec['reproduces'])}. "
                        f"Experiment: <code>{rel_spec}</code>. Regenerate: <code>{regenerate}</code></span>")
             if entry["kind"] == "figure":

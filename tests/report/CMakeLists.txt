@@ -31,6 +31,8 @@ add_test(NAME report.read_timings COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOU
 set_tests_properties(report.read_timings PROPERTIES LABELS "unit")
 add_test(NAME report.current_sweep COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/current_sweep_test.py)
 set_tests_properties(report.current_sweep PROPERTIES LABELS "unit")
+add_test(NAME report.regenerate_command COMMAND ${LUMIFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_command_test.py)
+set_tests_properties(report.regenerate_command PROPERTIES LABELS "unit")
 # A case with a video (animation_frames set) gets it embedded in the report as a <video> that
 # Chromium decodes and the browser check passes; a case without gets none. Runs the lumiflow
 # program, the report twice and Chromium twice, hence the label slow.
