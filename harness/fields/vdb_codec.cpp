@@ -2,6 +2,8 @@
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 
+#include <cstdint>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -9,6 +11,39 @@
 #include "harness/fields/grid_frame.h"
 
 namespace lumiflow::harness {
+
+namespace {
+
+// The stream header (OpenVDB's io::Archive::writeHeader): magic number (8 bytes), file format
+// version (4), library major and minor version (4 + 4), "has grid offsets" (1), then the file's
+// identifier as the 36 characters of a UUID. OpenVDB draws that identifier at random on every
+// write, so the same grids gave other bytes each time; it is replaced by one derived from the
+// rest of the file (two 64-bit FNV-1a hashes), so the same grids give the same file, and other
+// grids another identifier.
+constexpr std::size_t kUuidOffset = 21, kUuidLength = 36;
+
+std::uint64_t fnv1a(const std::string& bytes, std::size_t from, std::uint64_t basis) {
+  std::uint64_t h = basis;
+  for (std::size_t i = from; i < bytes.size(); ++i) {
+    h ^= static_cast<unsigned char>(bytes[i]);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+void replace_uuid_by_content_hash(std::string& file) {
+  if (file.size() < kUuidOffset + kUuidLength || file[kUuidOffset + 8] != '-')
+    throw std::runtime_error("VDB output: OpenVDB's stream header is not laid out as expected (no UUID at byte 21)");
+  const std::size_t body = kUuidOffset + kUuidLength;
+  const std::uint64_t a = fnv1a(file, body, 0xcbf29ce484222325ULL), b = fnv1a(file, body, 0x84222325cbf29ce4ULL);
+  char uuid[kUuidLength + 1];
+  std::snprintf(uuid, sizeof uuid, "%08x-%04x-%04x-%04x-%012llx", static_cast<unsigned>(a >> 32),
+                static_cast<unsigned>((a >> 16) & 0xffff), static_cast<unsigned>(a & 0xffff),
+                static_cast<unsigned>(b >> 48), static_cast<unsigned long long>(b & 0xffffffffffffULL));
+  file.replace(kUuidOffset, kUuidLength, uuid, kUuidLength);
+}
+
+}  // namespace
 
 std::string encode_vdb_with_openvdb(const GridFrame& f) {
   openvdb::initialize();  // registers the grid types; idempotent and thread-safe
@@ -50,7 +85,9 @@ std::string encode_vdb_with_openvdb(const GridFrame& f) {
   }
   std::ostringstream out(std::ios::binary);
   openvdb::io::Stream(out).write(grids);
-  return out.str();
+  std::string file = out.str();
+  replace_uuid_by_content_hash(file);
+  return file;
 }
 
 }  // namespace lumiflow::harness

@@ -112,6 +112,26 @@ TEST(VdbOutput, GridsValuesAndTransformReadBackExactly) {
       }
   EXPECT_EQ(d->activeVoxelCount(), static_cast<openvdb::Index64>(f.count() - (f.count() + 4) / 5));
 }
+
+// The same grids give the same bytes (OpenVDB's random file UUID is replaced by one derived
+// from the content), other grids another identifier, and OpenVDB still reads the file.
+TEST(VdbOutput, TheSameGridsGiveTheSameBytes) {
+  GridFrame f;
+  f.cells = {2, 2, 2};
+  f.cell_size = 1.0;
+  f.scalars = {{"density", std::vector<float>{0, 1, 2, 3, 4, 5, 6, 7}}};
+  const std::string first = encode_vdb(f), second = encode_vdb(f);
+  EXPECT_EQ(first, second);
+  f.scalars[0].second[3] = 30.0f;
+  const std::string other = encode_vdb(f);
+  ASSERT_GT(other.size(), 57u);
+  EXPECT_NE(other.substr(21, 36), first.substr(21, 36));
+  std::istringstream in(other, std::ios::binary);
+  openvdb::initialize();
+  const openvdb::GridPtrVecPtr grids = openvdb::io::Stream(in).getGrids();
+  ASSERT_EQ(grids->size(), 1u);
+  EXPECT_EQ(openvdb::gridPtrCast<openvdb::FloatGrid>((*grids)[0])->tree().getValue(openvdb::Coord(1, 1, 0)), 30.0f);
+}
 #endif
 
 TEST(VtkOutput, ArraysMustMatchTheParticleCount) {
