@@ -1,12 +1,19 @@
-// `lumiflow run --jobs N`: up to N cases at once, each in a worker process of its own, so that
-// every case runs exactly as it would alone: its own threads, its own CPU clock, the same
-// bits; a case that crashes takes only its worker down.
+// `lumiflow run --jobs N`: up to N cases at once, each in a worker process, so that every
+// case runs exactly as it would alone: its own threads, its own CPU clock, the same bits; a
+// case that crashes takes only its worker down.
 //
-// A worker is forked from the run's process: the parent has already read and validated every
-// spec and case, so the child runs its task at once. A worker started anew (`lumiflow run SPEC
-// --case LABEL --worker`) spends about 25 ms (docs/performance.md) starting, reading and
-// validating its spec again, as much as a small case takes; only a parent that runs threads
-// starts its workers so (see parallel_runner.cpp).
+// The N workers are forked from the run's process once it has read and validated every spec
+// and case, and each runs task after task (a case or a shared artifact): the parent writes a
+// task's index on the worker's task pipe, the worker runs it, prints the task's log line on
+// its output and writes the task's status on its end pipe. A fork costs about 15 ms of CPU
+// (page faults, lazy binding); a worker pays it once. After each task a worker is put back
+// into the state it was forked in (its directory, environment, file mask, floating-point
+// environment, locale, signal mask and thread count; what the task freed goes back to the
+// system), so that every task finds what a fresh fork would. A worker that a task left with a
+// file open ends after that task, and one that dies (a crash, an abort, a kill) fails only the
+// task it ran; a fresh fork replaces either. Only a parent that runs threads starts its
+// workers anew, one per task (`lumiflow run SPEC --case LABEL --worker`, which reads and
+// validates its spec again, about 25 ms; see parallel_runner.cpp).
 //
 // Order of work: the shared artifacts that a case to compute needs come first, then the
 // cases, longest first (the estimate from earlier runs in the store, else the estimated

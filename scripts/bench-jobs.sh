@@ -8,7 +8,9 @@
 #   e.g. scripts/bench-jobs.sh                                (the quick stability sweep, 5 rounds)
 #        scripts/bench-jobs.sh 3 experiments/sph experiments/euler/projection_solvers.json
 #        scripts/bench-jobs.sh 5 experiments/sph/stability.json -- --threads 1
-#   LUMIFLOW_BIN=path times that binary instead of build/bin/lumiflow (which is built first).
+#   LUMIFLOW_BIN=path times that binary instead of build/bin/lumiflow (which is built first, unless
+#   the build lock is held: under `flock /tmp/lumiflow-build.lock scripts/bench-jobs.sh`, as
+#   timings should run, the binary is timed as it was last built).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=5
@@ -30,8 +32,13 @@ done
 ((${#specs[@]})) || specs=(experiments/sph/stability.json)
 bin=${LUMIFLOW_BIN:-}
 if [[ -z $bin ]]; then
-  ./scripts/build.sh --target lumiflow >/dev/null
   bin=build/bin/lumiflow
+  # A build inside `flock /tmp/lumiflow-build.lock ...` would wait for that very lock for ever.
+  if flock -n /tmp/lumiflow-build.lock true; then
+    ./scripts/build.sh --target lumiflow >/dev/null
+  else
+    echo "note: the build lock is held (by this measurement's flock, or by a build): timing $bin as it is" >&2
+  fi
 fi
 "$bin" validate "${specs[@]}" --scale quick >/dev/null
 work=$(mktemp -d)

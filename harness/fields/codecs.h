@@ -21,7 +21,9 @@ struct FieldCodecs {
 };
 inline constexpr int kFieldCodecsVersion = 1;
 
-// The plugin's table, loaded on first use; nullptr (with `why` set) when it cannot be loaded.
+// The plugin's table; nullptr (with `why` set) when it cannot be loaded. A process with one
+// thread gets a table whose encoders load the plugin when first called (what it offers was
+// found by a child process that loaded it), so that asking (validating a spec) starts no thread.
 const FieldCodecs* field_codecs(std::string* why = nullptr);
 
 }  // namespace lumiflow::harness

@@ -1,7 +1,7 @@
 // `lumiflow run --jobs N` and many processes on one run store, end to end: the same bits and
-// the same log as one case at a time, every case computed exactly once however many
-// processes share the store, stale locks broken, a read-only store refused clearly, and
-// `plan` in its formats with the expected run times from the store.
+// the same log as one case at a time (with field outputs too), every case computed exactly
+// once however many processes share the store, stale locks broken, a read-only store refused
+// clearly, and `plan` in its formats with the expected run times from the store.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -125,9 +125,9 @@ TEST(Jobs, TwoAtOnceGiveTheBitsAndTheLogOfOneAtATime) {
   EXPECT_NE(again.output.find("0 computed, 6 skipped"), std::string::npos) << again.output;
 }
 
-// Loading a spec that asks for EXR fields loads the field codecs plugin, whose logging library
-// starts threads: the run then starts its workers anew instead of forking them in-process.
-TEST(Jobs, ARunWithThreadsStartsItsWorkersAnewWithTheSameBitsAndLog) {
+// A spec that asks for EXR fields needs the field codecs plugin, whose logging library starts
+// threads: only the workers load it, where they write the files, and the run forks them.
+TEST(Jobs, ARunThatWritesExrFieldsGivesTheBitsAndTheLogOfOneAtATime) {
   const fs::path d = scratch("exr");
   const fs::path spec = fs::path(LUMIFLOW_SOURCE_DIR) / "experiments" / "render" / "whitted_cornell.json";
   const Result serial = lumiflow_cli("run " + spec.string() + " --out " + (d / "one").string() + " --jobs 1 --quiet");
@@ -141,13 +141,13 @@ TEST(Jobs, ARunWithThreadsStartsItsWorkersAnewWithTheSameBitsAndLog) {
   EXPECT_EQ(one, result_bits(d / "two"));
 }
 
-TEST(Jobs, ForceRecomputesTheSharedArtifactOnceInWorkersStartedAnew) {
+TEST(Jobs, ForceRecomputesTheSharedArtifactOnceInARunThatWritesExrFields) {
   const fs::path d = scratch("force_exr");
   const fs::path experiments = fs::path(LUMIFLOW_SOURCE_DIR) / "experiments";
   Json spec = Json::parse(read_file(experiments / "render" / "roulette.json"));
   spec.erase("$schema");
   spec["params"]["scene"] = (experiments / "render" / spec["params"]["scene"].get<std::string>()).lexically_normal().string();
-  spec["outputs"]["fields"] = {"exr"};  // the run then has threads: its workers start anew
+  spec["outputs"]["fields"] = {"exr"};  // its workers load the field codecs plugin
   const fs::path file = d / "render" / "roulette.json";
   std::ofstream(file) << spec.dump(2);
   const std::string run = "run " + file.string() + " --out " + (d / "store").string() + " --jobs 2 --quiet";

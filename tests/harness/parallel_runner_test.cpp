@@ -1,6 +1,8 @@
 // run_experiments_parallel in this process, with test solvers: a case that crashes its worker
 // fails alone, the bits and the log of a serial run, a killed run leaves nothing that looks
-// complete, the longest cases start first, and no worker runs in a fork of a process with threads.
+// complete, the longest cases start first, no worker runs in a fork of a process with threads,
+// one worker runs tasks of any thread count with a serial run's bits, each task finds the state
+// its worker was forked in, and validating a spec with EXR fields starts no thread.
 #include "harness/parallel_runner.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +12,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+
 #include <cerrno>
+#include <cfenv>
 #include <cstdlib>
 #include <future>
 #include <thread>
@@ -18,6 +24,7 @@
 #include <sstream>
 
 #include "core/read_file.h"
+#include "harness/fields/exr_file.h"
 #include "test_solvers.h"
 
 namespace lumiflow::harness {
@@ -76,11 +83,78 @@ void run_sleep(const SleepParams& p, CaseContext& ctx) {
   ctx.out.metric("sleep_ms", p.sleep_ms);
 }
 
+// A parallel sum and image in the loops' chunks, whose bits do not depend on the thread count;
+// appends "<pid> <threads>" (the process that ran it, the loops' thread count) to `record_file`.
+// A case with `threads` runs alone (runs_alone). Its memory estimate, first_mb − 2 × index MB,
+// orders the cases.
+struct SumParams {
+  int index = 0;
+  int threads = 0;
+  double first_mb = 6;
+  std::string record_file;
+  void read(ParamReader& r) {
+    r.get("index", index).get("threads", threads).get("first_mb", first_mb).require("record_file", record_file);
+    r.estimate_memory("index", 1e6 * (first_mb - 2 * index), "the order of the cases");
+    r.finish();
+  }
+};
+
+void run_sum(const SumParams& p, CaseContext& ctx) {
+  std::ofstream(p.record_file, std::ios::app) << ::getpid() << " " << max_threads() << "\n";
+  const auto value = [&](std::uint64_t stream, std::int64_t i) {
+    Rng rng(ctx.rng_seed, {stream, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(p.index)});
+    return rng.uniform();
+  };
+  ctx.out.metric("sum", deterministic_sum<double>(1 << 16, [&](std::ptrdiff_t i) { return value(0, i); }));
+  Image img(64, 64, 1);
+  parallel_for(64 * 64, [&](std::ptrdiff_t px) { img.values()[static_cast<std::size_t>(px)] = float(value(1, px)); });
+  ctx.out.image("img", std::move(img));
+}
+
+// Mode "litter" changes what a task could leave to the next one in its process (the directory,
+// the environment, the file mask, the rounding mode); "leak" leaves a file open; every mode then
+// measures the state it finds (1 where it is the state the run started in, or littered by
+// itself). Each appends its pid to `record_file`. The modes run in this order (their memory
+// estimates fall).
+constexpr const char* kLitterModes[] = {"litter", "check", "leak", "check_after_leak"};
+
+struct LitterParams {
+  std::string mode, record_file, directory;
+  int mask = 0;
+  void read(ParamReader& r) {
+    r.require("mode", mode).require("record_file", record_file).require("directory", directory).get("mask", mask);
+    const auto rank = std::find(std::begin(kLitterModes), std::end(kLitterModes), mode) - std::begin(kLitterModes);
+    r.estimate_memory("mode", 1e6 * double(10 - rank), "the order of the cases");
+    r.finish();
+  }
+};
+
+void run_litter(const LitterParams& p, CaseContext& ctx) {
+  std::ofstream(p.record_file, std::ios::app) << ::getpid() << "\n";
+  const bool litter = p.mode == "litter";
+  if (litter) {
+    fs::current_path("/");
+    ::setenv("LUMIFLOW_TEST_LITTER", "1", 1);
+    ::umask(077);
+    std::fesetround(FE_UPWARD);
+  } else if (p.mode == "leak") {
+    (void)::open("/dev/null", O_RDONLY);
+  }
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ctx.out.metric("same_directory", litter || fs::current_path() == fs::path(p.directory));
+  ctx.out.metric("same_environment", litter || std::getenv("LUMIFLOW_TEST_LITTER") == nullptr);
+  ctx.out.metric("same_mask", litter || static_cast<int>(mask) == p.mask);
+  ctx.out.metric("same_rounding", litter || std::fegetround() == FE_TONEAREST);
+}
+
 SolverRegistry registry_with_workers_solvers() {
   SolverRegistry r = testing::test_registry();
   r.add(make_solver<CrashParams>("test_crash", "test", 1, "aborts the process when asked to", run_crash));
   r.add(make_solver<HoldParams>("test_hold", "test", 1, "blocks on a file", run_hold));
   r.add(make_solver<SleepParams>("test_sleep", "test", 1, "sleeps and records its start", run_sleep));
+  r.add(make_solver<SumParams>("test_sum", "test", 1, "a parallel sum that records its process and threads", run_sum));
+  r.add(make_solver<LitterParams>("test_litter", "test", 1, "changes or checks the process's state", run_litter));
   return r;
 }
 
@@ -309,6 +383,103 @@ TEST(ParallelRunner, AProcessWithThreadsForksNoWorkerThatWouldRunInIt) {
   release.set_value();
   other.join();
   EXPECT_TRUE(!fs::exists(f.options.out_dir) || result_bits(f.options.out_dir).empty()) << "nothing ran";
+}
+
+// Lines of a file, each split into its numbers.
+std::vector<std::vector<long>> records(const fs::path& file) {
+  std::vector<std::vector<long>> out;
+  std::istringstream in(read_file(file));
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream fields(line);
+    out.emplace_back();
+    for (long v; fields >> v;) out.back().push_back(v);
+  }
+  return out;
+}
+
+TEST(ParallelRunner, OneWorkerRunsTasksOfEveryThreadCountWithTheBitsOfASerialRun) {
+  const fs::path record = temp_dir("one_worker_record") / "record";
+  // Ordinary cases (2 threads) and cases that set their own threads (they run alone, 1 thread),
+  // alternating in the order of their memory estimates: 6, 5, 4, 3, 2, 1 MB.
+  Json wide = spec_of("wide", "test_sum", {{"record_file", record.string()}, {"first_mb", 6.0}}, {{"index", {0, 1, 2}}},
+                      {"sum"});
+  Json narrow = spec_of("narrow", "test_sum", {{"record_file", record.string()}, {"first_mb", 5.0}, {"threads", 1}},
+                        {{"index", {0, 1, 2}}}, {"sum"});
+  wide["outputs"]["images"] = narrow["outputs"]["images"] = {"img"};
+  Fixture f("one_worker", {wide, narrow});
+  f.parallel.jobs = 1;
+  f.parallel.threads_per_case = 2;
+  f.parallel.exclusive_threads = 1;
+  std::string parallel_log, serial_log;
+  const RunSummary p = f.run_parallel(&parallel_log);
+  ASSERT_EQ(p.computed, 6) << parallel_log;
+  const auto ran = records(record);
+  ASSERT_EQ(ran.size(), 6u);
+  std::vector<long> threads;
+  for (const auto& r : ran) {
+    ASSERT_EQ(r.size(), 2u);
+    EXPECT_EQ(r[0], ran[0][0]) << "every task in one worker";
+    threads.push_back(r[1]);
+  }
+  EXPECT_NE(ran[0][0], static_cast<long>(::getpid())) << "in a worker, not in this process";
+  EXPECT_EQ(threads, (std::vector<long>{2, 1, 2, 1, 2, 1}));
+  const auto parallel_bits = result_bits(f.options.out_dir);
+  fs::rename(f.options.out_dir, f.dir / "parallel");
+  const RunSummary s = f.run_serial(&serial_log);
+  ASSERT_EQ(s.failed, 0) << serial_log;
+  EXPECT_EQ(without_times(parallel_log), without_times(serial_log));
+  EXPECT_EQ(parallel_bits.size(), 6u * 3u) << "metrics, PNG and PFM of each case";
+  EXPECT_EQ(parallel_bits, result_bits(f.options.out_dir));
+}
+
+TEST(ParallelRunner, EachTaskStartsFromTheStateItsWorkerWasForkedIn) {
+  const fs::path record = temp_dir("state_record") / "record";
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  Json modes = Json::array();
+  for (const char* m : kLitterModes) modes.push_back(m);
+  Json spec = spec_of("state", "test_litter",
+                      {{"record_file", record.string()}, {"directory", fs::current_path().string()}, {"mask", int(mask)}},
+                      {{"mode", modes}}, {"same_directory", "same_environment", "same_mask", "same_rounding"});
+  Fixture f("state", {spec});
+  f.parallel.jobs = 1;
+  std::string log;
+  const RunSummary s = f.run_parallel(&log);
+  ASSERT_EQ(s.computed, 4) << log;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Json metrics = read_metrics(f.case_dir(0, i));
+    EXPECT_EQ(metrics.size(), 4u);
+    for (const auto& [name, value] : metrics.items()) EXPECT_EQ(value.get<double>(), 1.0) << f.loaded[0].cases[i].label << " " << name;
+  }
+  const auto pids = records(record);
+  ASSERT_EQ(pids.size(), 4u);
+  EXPECT_EQ(pids[1], pids[0]) << "the task after the one that littered ran in the same worker";
+  EXPECT_EQ(pids[2], pids[0]);
+  EXPECT_NE(pids[3], pids[2]) << "a worker that a task left with a file open is replaced";
+  EXPECT_EQ(hidden_entries(f.case_dir(0, 0).parent_path()), std::vector<std::string>{}) << log;
+}
+
+// Validating a spec that asks for EXR fields asks the field codecs plugin what it offers; the
+// plugin, whose libraries start threads, is loaded by a child then, and by the workers that
+// write the files, so that this process keeps one thread and forks its workers.
+TEST(ParallelRunner, ValidatingAnExrSpecStartsNoThreadAndTheWorkersWriteTheFiles) {
+  if (!exr_available()) GTEST_SKIP() << "built without OpenEXR";
+  Json spec = testing::mc_spec("exr");
+  spec["outputs"]["fields"] = {"exr"};
+  Fixture f("exr", {spec});
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line) && line.rfind("Threads:", 0) != 0) {
+  }
+  EXPECT_EQ(line.substr(line.find_first_not_of(" \t", 8)), "1") << "the plugin was loaded into this process";
+  std::string parallel_log, serial_log;
+  const RunSummary p = f.run_parallel(&parallel_log);  // no program: only forked workers can run
+  ASSERT_EQ(p.computed, 2) << parallel_log;
+  const auto parallel_bits = result_bits(f.options.out_dir);
+  EXPECT_EQ(std::count_if(parallel_bits.begin(), parallel_bits.end(), [](const auto& file) { return file.first.ends_with(".exr"); }), 2);
+  fs::rename(f.options.out_dir, f.dir / "parallel");
+  ASSERT_EQ(f.run_serial(&serial_log).computed, 2) << serial_log;
+  EXPECT_EQ(parallel_bits, result_bits(f.options.out_dir));
 }
 
 }  // namespace
