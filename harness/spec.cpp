@@ -15,6 +15,7 @@
 
 #include "core/read_file.h"
 #include "core/json_file.h"
+#include "harness/fields/codecs.h"
 #include "harness/fields/exr_file.h"
 #include "harness/fields/vdb_file.h"
 #include "harness/sha256.h"
@@ -232,10 +233,15 @@ Experiment load_experiment(const fs::path& file) {
   e.animations = outputs.value("animations", std::vector<std::string>{});
   for (std::size_t i = 0; i < e.fields.size(); ++i) {
     const bool built = e.fields[i] == "exr" ? exr_available() : e.fields[i] == "vdb" ? vdb_available() : true;
-    if (!built)
+    if (built) continue;
+    // The codecs live in a plugin: a plugin that is missing or broken is named as such, not
+    // taken for a build without the library.
+    if (std::string why; !field_codecs(&why))
       throw SpecError(file, "/outputs/fields/" + std::to_string(i),
-                      "this lumiflow was built without " + std::string(e.fields[i] == "exr" ? "OpenEXR (libopenexr-dev)" : "OpenVDB (libopenvdb-dev)") +
-                          ": install it (scripts/install-deps.sh) and rebuild");
+                      fmt::format("\"{}\" needs the field codecs, which cannot be loaded: {}", e.fields[i], why));
+    throw SpecError(file, "/outputs/fields/" + std::to_string(i),
+                    "this lumiflow was built without " + std::string(e.fields[i] == "exr" ? "OpenEXR (libopenexr-dev)" : "OpenVDB (libopenvdb-dev)") +
+                        ": install it (scripts/install-deps.sh) and rebuild");
   }
   for (const auto& [metric, tol] : member_or_empty(e.golden, "metrics").items()) {
     if (std::find(e.metrics.begin(), e.metrics.end(), metric) == e.metrics.end())

@@ -50,6 +50,28 @@ TEST(Cli, VersionNamesTheCommit) {
   EXPECT_NE(r.output.find("commit"), std::string::npos) << r.output;
 }
 
+// The field codecs are a plugin beside the executable: a copy of lumiflow without it refuses a
+// spec that asks for EXR fields at validation, naming the plugin file, not a missing library.
+TEST(Cli, AMissingFieldCodecsPluginIsNamedAtValidation) {
+  const fs::path d = scratch("noplugin");
+  fs::create_directories(d / "bin");
+  fs::copy_file(LUMIFLOW_BINARY, d / "bin" / "lumiflow");
+  fs::permissions(d / "bin" / "lumiflow", fs::perms::owner_all);
+  Json spec = Json::parse(lumiflow::read_file(kFresnel));
+  spec["outputs"]["fields"] = {"exr"};
+  std::ofstream(d / "fresnel.json") << spec.dump();
+  FILE* pipe = popen(((d / "bin" / "lumiflow").string() + " validate " + (d / "fresnel.json").string() + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pclose(pipe);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+  EXPECT_NE(out.find("/outputs/fields/0"), std::string::npos) << out;
+  EXPECT_NE(out.find((d / "bin" / "liblumiflow_field_codecs.so").string() + ": no such file"), std::string::npos) << out;
+  EXPECT_EQ(out.find("built without"), std::string::npos) << out;
+  fs::remove_all(d);
+}
+
 TEST(Cli, BadSpecExitsWithTwoAndNamesFileAndPath) {
   const fs::path d = scratch("bad");
   Json spec = Json::parse(lumiflow::read_file(kFresnel));
