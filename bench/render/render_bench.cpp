@@ -14,6 +14,7 @@
 #include "render/integrators/render.h"
 #include "render/sampling/sampling.h"
 #include "render/scene/scene_io.h"
+#include "camera_blocks.h"
 #include "sphere_scene.h"
 
 namespace lumiflow::render {
@@ -82,6 +83,61 @@ void BM_PrimaryRays(benchmark::State& st) {
   st.counters["rays"] = benchmark::Counter(250000);
   st.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
   st.SetLabel(std::string(kSceneNames[st.range(0)]) + (s.uses_bvh() ? " bvh" : " linear"));
+}
+
+// Primary rays as packets (geometry/scene_packets.h): the rays of BM_PrimaryRays in blocks
+// of range(1) = 4 (2 × 2), 8 (4 × 2) or 16 (4 × 4) pixels, one thread. Before timing, every
+// hit is compared with BM_PrimaryRays' single rays (t, primitive; the benchmark fails where
+// one differs). Counters as BM_PrimaryRays' (per ray, summed over the packets' rays).
+template <int N>
+void primary_ray_packets(benchmark::State& st, const Scene& s) {
+  const ScenePackets<N> packets(s);
+  const Camera cam(s.camera);
+  constexpr int kRes = 500;
+  std::vector<SurfaceHit> hit(std::size_t(kRes) * kRes);
+  trace_camera_packets<N>(packets, cam, kRes, hit.data());
+  for (int y = 0; y < kRes; ++y)
+    for (int x = 0; x < kRes; ++x) {
+      SurfaceHit h;
+      const bool found = s.intersect(cam.shoot(double(x) / kRes, double(y) / kRes), kCameraTMin, kInfinity, h);
+      const SurfaceHit& p = hit[std::size_t(y) * kRes + std::size_t(x)];
+      if (found != (p.primitive >= 0) || (found && (h.t != p.t || h.primitive != p.primitive))) {
+        st.SkipWithError(("pixel " + std::to_string(x) + ", " + std::to_string(y) + ": the packet's hit differs").c_str());
+        return;
+      }
+    }
+  if (s.uses_bvh()) {
+    TraversalCounts sum;
+    camera_blocks<N>(cam, kRes, [&](const Ray* rays, int n, const int*) {
+      SurfaceHit h[N];
+      bool f[N];
+      packets.intersect(rays, n, kCameraTMin, kInfinity, h, f, TraversalCounter{&sum});
+    });
+    const double rays = double(kRes) * kRes;
+    st.counters["nodes_visited"] = double(sum.nodes) / rays;
+    st.counters["leaves_visited"] = double(sum.leaves) / rays;
+    st.counters["primitives_tested"] = double(sum.primitives) / rays;
+  }
+  std::int64_t rays = 0, hits = 0;
+  for (auto _ : st) {
+    hits += trace_camera_packets<N>(packets, cam, kRes);
+    rays += kRes * kRes;
+  }
+  benchmark::DoNotOptimize(hits);
+  st.counters["rays"] = benchmark::Counter(250000);
+  st.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
+  st.SetLabel(std::string(kSceneNames[st.range(0)]) + (s.uses_bvh() ? " bvh" : " linear") + ", packets of " +
+              std::to_string(N));
+}
+
+void BM_PrimaryRayPackets(benchmark::State& st) {
+  const Scene& s = scene(int(st.range(0)), Accel::Bvh);
+  switch (st.range(1)) {
+    case 4: primary_ray_packets<4>(st, s); break;
+    case 8: primary_ray_packets<8>(st, s); break;
+    case 16: primary_ray_packets<16>(st, s); break;
+    default: st.SkipWithError("packets of 4, 8 or 16 rays");
+  }
 }
 
 // Hit points of the primary rays, for shadow and secondary rays.
@@ -247,6 +303,8 @@ constexpr int kAuto = int(Accel::Auto), kBvh = int(Accel::Bvh), kNone = int(Acce
 BENCHMARK(BM_PrimaryRays)
     ->Args({0, kNone})->Args({0, kBvh})->Args({1, kNone})->Args({1, kBvh})->Args({3, kBvh})
     ->ArgNames({"scene", "accel"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PrimaryRayPackets)
+    ->ArgsProduct({{1, 3}, {4, 8, 16}})->ArgNames({"scene", "packet"})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShadowRays)->Args({0, kAuto})->Args({1, kAuto})->Args({3, kBvh})->ArgNames({"scene", "accel"})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SecondaryRays)->Args({1, kAuto})->Args({2, kAuto})->Args({3, kBvh})->ArgNames({"scene", "accel"})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AccelCrossover)

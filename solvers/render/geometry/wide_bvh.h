@@ -32,7 +32,9 @@
 #include "render/geometry/bvh.h"
 #include "render/view_types.h"
 
-#if defined(__SSE__)
+#if defined(__AVX__)
+#include <immintrin.h>
+#elif defined(__SSE__)
 #include <xmmintrin.h>
 #endif
 
@@ -58,11 +60,22 @@ struct WideNode {
   std::int32_t count[kWidth];  // > 0: leaf with that many primitives; 0: interior; −1: empty slot
 };
 
-// The sign bits of a lane comparison as a kWidth-bit mask.
-[[gnu::always_inline]] inline unsigned lane_mask(const IntW& m) {
+// The sign bits of a lane comparison as a mask, one bit per lane (any vector of 4, 8 or 16
+// 32-bit lanes: kWidth children, or the rays of a packet, wide_packet.h).
+template <class V>
+[[gnu::always_inline]] inline unsigned sign_mask(const V& m) {
+  constexpr int kLanes = static_cast<int>(sizeof(V) / 4);
+  static_assert(kLanes % 4 == 0 && kLanes <= 32, "whole groups of four 32-bit lanes");
+#if defined(__AVX__)
+  if constexpr (kLanes == 8) {  // one instruction instead of two halves, shifted and joined
+    __m256 all;
+    std::memcpy(&all, &m, 32);
+    return static_cast<unsigned>(_mm256_movemask_ps(all));
+  }
+#endif
 #if defined(__SSE__)
   unsigned bits = 0;
-  for (int q = 0; q < kWidth / 4; ++q) {
+  for (int q = 0; q < kLanes / 4; ++q) {
     __m128 part;
     std::memcpy(&part, reinterpret_cast<const char*>(&m) + 16 * q, 16);
     bits |= static_cast<unsigned>(_mm_movemask_ps(part)) << (4 * q);
@@ -70,10 +83,11 @@ struct WideNode {
   return bits;
 #else
   unsigned bits = 0;
-  for (int l = 0; l < kWidth; ++l) bits |= static_cast<unsigned>(m[l] & 1) << l;
+  for (int l = 0; l < kLanes; ++l) bits |= static_cast<unsigned>(m[l] & 1) << l;
   return bits;
 #endif
 }
+[[gnu::always_inline]] inline unsigned lane_mask(const IntW& m) { return sign_mask(m); }
 
 // Whether the traversal may run: a finite direction, an origin whose float rounding (and
 // the pad added to it) stays finite, and an interval that is not NaN. Scene coordinates are
@@ -90,8 +104,10 @@ struct WideRay {
   FloatW inv[3];            // 1/d per axis, broadcast
   FloatW org_near[3];       // origin for the near planes, moved by the rounding bound
   FloatW org_far[3];        // origin for the far planes
+  FloatW inv_far[3];        // 1/d · kGrow: the far planes' distances come out grown
   int near_plane[3], far_plane[3];  // indices into WideNode::bounds
 
+  WideRay() = default;  // for arrays of them (a packet's rays), assigned before use
   explicit WideRay(const Ray& r) {
     for (int a = 0; a < 3; ++a) {
       const double inv_d = 1.0 / r.d[a];
@@ -102,6 +118,7 @@ struct WideRay {
       const float s = neg ? -1.0f : 1.0f;
       const float inv_f = static_cast<float>(inv_d);
       inv[a] = inv_f - FloatW{};
+      inv_far[a] = inv_f * kGrow - FloatW{};
       const float on = o + s * pad, of = o - s * pad;
       org_near[a] = on - FloatW{};
       org_far[a] = of - FloatW{};
@@ -113,19 +130,26 @@ struct WideRay {
   // Lanes whose box the ray meets within [t_min, t_max], as a kWidth-bit mask; t_near gets
   // the entry distances.
   [[gnu::always_inline]] unsigned hit(const WideNode& n, float t_min, float t_max, FloatW& t_near) const {
-    constexpr float kGrow = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
+    return lane_mask(hit_lanes(n, t_min, t_max, t_near));
+  }
+  // The far distance's growth for the rounding of the subtraction and product (1 + 2γ₃).
+  static constexpr float kGrow = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
+  // The same test as a lane mask (−1 where the box is met, 0 elsewhere).
+  [[gnu::always_inline]] IntW hit_lanes(const WideNode& n, float t_min, float t_max, FloatW& t_near) const {
+    // The far distances grown by kGrow: min(a, b)·kGrow rounds as min(a·kGrow, b·kGrow), and
+    // (x · 1/d)·kGrow and x · (1/d · kGrow) have the same worst case (two roundings each),
+    // so the bound is the one the growth after the min gave, one product shorter per node.
     FloatW lo = t_min - FloatW{};
-    FloatW hi = t_max - FloatW{};
+    FloatW hi = t_max * kGrow - FloatW{};
     for (int a = 0; a < 3; ++a) {
       const FloatW t0 = (n.bounds[near_plane[a]] - org_near[a]) * inv[a];
-      const FloatW t1 = (n.bounds[far_plane[a]] - org_far[a]) * inv[a];
+      const FloatW t1 = (n.bounds[far_plane[a]] - org_far[a]) * inv_far[a];
       // NaN (0 · ∞ on a slab face) keeps the previous bound.
       lo = t0 > lo ? t0 : lo;
       hi = t1 < hi ? t1 : hi;
     }
-    hi *= kGrow;  // after the min: one product instead of three, the same bound
     t_near = lo;
-    return lane_mask(lo <= hi);
+    return lo <= hi;
   }
 };
 
@@ -235,6 +259,9 @@ class WideBvh {
   }
 
   // Any hit: `hit(first, count)` returns true when one of those primitives blocks the ray.
+  // The met children in slot order, each leaf as soon as it is met: no sort. Nearest or
+  // farthest child first took 6–41 % and 9–14 % longer on BM_ShadowRays' rays
+  // (docs/performance.md#ray-traversal-against-embree).
   template <class F>
   bool any(const Ray& r, double t_min, double t_max, F&& hit) const {
     if (nodes_.empty() || !traversable(r, t_min, t_max)) return false;
@@ -260,10 +287,11 @@ class WideBvh {
     return false;
   }
 
- private:
   // Each level pushes at most kWidth − 1 entries and the binary tree is at most 61 deep
   // (bvh.cpp), so the collapsed tree (depth ≤ 61) never needs more than (kWidth − 1)·61 + 1.
   static constexpr int kStackSize = (kWidth - 1) * 61 + 4;
+
+ private:
   std::vector<WideNode> nodes_;
 };
 
