@@ -29,3 +29,13 @@ lumiflow_add_test_suite(lumiflow_sph_viscosity_tests physics
 lumiflow_add_test_suite(lumiflow_sph_viscosity_slow_tests slow
   viscosity_flow_slow_test.cpp
   LINKS lumiflow_sph)
+# The neighbour grid's rebuild (bounding box and parallel counting sort) against a serial stable
+# sort and brute force, for many sizes and thread counts.
+lumiflow_add_test_suite(lumiflow_sph_grid_tests unit
+  grid_rebuild_test.cpp
+  LINKS lumiflow_sph)
+# The incompressible solvers' pass over the rows (pair gradients, density, stiffness
+# denominators) against the separate passes it replaces.
+lumiflow_add_test_suite(lumiflow_sph_pair_gradients_tests unit
+  pair_gradients_test.cpp
+  LINKS lumiflow_sph)

@@ -44,8 +44,8 @@ void Dfsph<Dim>::step() {
   predict_velocities();                  // v*_i = v_i + dt a_i
   correct_density_error();               // constant-density solver, ρ* → ρ0
   advance_positions();                   // x_i += dt v*_i, checks, walls
-  find_neighbours();                     // and the pair gradients ∇W_ij
-  compute_density();                     // Eq. (17)
+  find_neighbours();                     // uniform grid, counting sort
+  compute_density();                     // Eq. (17), with the pair gradients ∇W_ij
   compute_factors();                     // the factors α_i
   correct_divergence_error();            // divergence-free solver, Dρ/Dt → 0; v = v*
   time_ += dt_;
@@ -65,32 +65,33 @@ void Dfsph<Dim>::find_neighbours() {
   ScopedTimer t(phase_seconds_[kNeighbours]);
   if (s_.p.reorder_every > 0 && steps_ % s_.p.reorder_every == 0) s_.reorder_particles();
   s_.find_neighbours();
-  grads_.build(s_);
 }
 
+// Eq. (17), in one pass over the rows with the pair gradients ∇W_ij and the sums of the
+// factors' denominators (PairGradients::build).
 template <int Dim>
 void Dfsph<Dim>::compute_density() {
   ScopedTimer t(phase_seconds_[kDensity]);
-  s_.compute_density(steps_);
+  grads_.build(s_, steps_, factor_);
 }
 
 // The factor α_i = ρ_i / (|Σ_j m ∇W_ij|² + Σ_j |m ∇W_ij|²), wall particles in the first sum;
-// kept as factor_i = α_i / ρ_i (0 for a particle without neighbours: nothing to push).
+// kept as factor_i = α_i / ρ_i (0 for a particle without neighbours: nothing to push). factor_
+// holds the denominators of compute_density on entry.
 template <int Dim>
 void Dfsph<Dim>::compute_factors() {
   ScopedTimer t(phase_seconds_[kDensity]);
   const std::size_t n = s_.fluid.size();
-  factor_.resize(n);
   kappa_.resize(n, 0.0);
   kappa_v_.resize(n, 0.0);
   source_.resize(n);
   k_over_rho_.resize(n);
-  const PressureTerms<Dim> terms(s_, grads_);
+  const double small = 1e-12 * s_.p.rho0 * s_.p.rho0 / (s_.p.h * s_.p.h);
   double* f = factor_.data();
   for_each_chunk(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      const double d = terms.stiffness_denominator(i);
-      f[i] = d > 1e-12 * s_.p.rho0 * s_.p.rho0 / (s_.p.h * s_.p.h) ? 1.0 / d : 0.0;
+      const double d = f[i];
+      f[i] = d > small ? 1.0 / d : 0.0;
     }
   });
 }

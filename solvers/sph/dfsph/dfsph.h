@@ -12,8 +12,9 @@
 //   predict_velocities                  v* = v + dt a
 //   correct_density_error               constant-density solver
 //   advance_positions                   x ← x + dt v*, blow-up checks, walls
-//   find_neighbours                     uniform grid, counting sort; the pair gradients ∇W_ij
-//   compute_density, compute_factors    ρ_i (seed Eq. (17)), α_i
+//   find_neighbours                     uniform grid, counting sort
+//   compute_density, compute_factors    ρ_i (seed Eq. (17)) with the pair gradients ∇W_ij in one
+//                                       pass over the rows, α_i
 //   correct_divergence_error            divergence-free solver; v = v*
 //
 // The solves (constant-density, divergence-free) are Jacobi iterations on the stiffness κ_i,
@@ -98,7 +99,7 @@ class Dfsph : public SphSolver<Dim> {
   double evaluate_sources(const Source& source);
 
   PressureSolveParams q_;
-  PairGradients<Dim> grads_;  // ∇W of every row entry, formed after each neighbour search
+  PairGradients<Dim> grads_;  // ∇W of every row entry, formed with the density after each search
   std::vector<double> factor_;   // 1 / (|Σ m∇W|² + Σ |m∇W|²); α_i = ρ_i × this
   std::vector<double> kappa_;    // density solve: total κ_i of the last step (an acceleration)
   std::vector<double> kappa_v_;  // divergence solve: total κ^v_i of the last step × its dt

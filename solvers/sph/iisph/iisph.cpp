@@ -60,13 +60,14 @@ void Iisph<Dim>::find_neighbours() {
   ScopedTimer t(phase_seconds_[kNeighbours]);
   if (s_.p.reorder_every > 0 && steps_ % s_.p.reorder_every == 0) s_.reorder_particles();
   s_.find_neighbours();
-  grads_.build(s_);
 }
 
+// Eq. (17), in one pass over the rows with the pair gradients ∇W_ij and the sums of a_ii
+// (PairGradients::build).
 template <int Dim>
 void Iisph<Dim>::compute_density() {
   ScopedTimer t(phase_seconds_[kDensity]);
-  s_.compute_density(steps_);
+  grads_.build(s_, steps_, denominator_);
 }
 
 template <int Dim>
@@ -106,7 +107,7 @@ void Iisph<Dim>::predict_advection() {
   for_each_chunk(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       rho_adv_[i] = rho[i] + dt * terms.density_rate(i, v);
-      a_ii_[i] = -dt * dt / (rho[i] * rho[i]) * terms.stiffness_denominator(i);
+      a_ii_[i] = -dt * dt / (rho[i] * rho[i]) * denominator_[i];
       p[i] *= warm;
     }
   });

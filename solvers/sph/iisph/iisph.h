@@ -9,7 +9,8 @@
 // One step, Ihmsen et al. 2014 Algorithm 1 (procedures predict advection, pressure solve,
 // integration):
 //   find_neighbours                     uniform grid, counting sort
-//   compute_density                     ρ_i(t), seed Eq. (17)
+//   compute_density                     ρ_i(t), seed Eq. (17), with the pair gradients ∇W_ij and
+//                                       the sums of a_ii in one pass over the rows
 //   compute_non_pressure_accelerations  gravity, viscosity (pressure/incompressible_phases.h)
 //   choose_time_step                    CFL on the velocity
 //   predict_advection                   v_adv = v + dt a; ρ_adv = ρ_i + dt Dρ_i/Dt(v_adv);
@@ -68,8 +69,9 @@ class Iisph : public SphSolver<Dim> {
   void integrate();
 
   PressureSolveParams q_;
-  PairGradients<Dim> grads_;  // ∇W of every row entry, formed after each neighbour search
+  PairGradients<Dim> grads_;  // ∇W of every row entry, formed with the density after each search
   std::vector<double> rho_adv_, a_ii_, p_rho2_, p_next_;
+  std::vector<double> denominator_;  // |Σ m∇W|² + Σ |m∇W|² of each particle (a_ii without −dt²/ρ_i²)
   std::vector<V> a_p_;
   PressureSolveStats stats_;
   std::array<double, kPhaseCount> phase_seconds_{};

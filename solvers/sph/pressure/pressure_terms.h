@@ -20,10 +20,15 @@
 // The kernel gradients ∇W_ij of every row entry are formed once per neighbour search
 // (PairGradients) and read by every iteration of a solve: the positions do not move between
 // the search and the next position update, and the stored values are those the sums would form
-// (the same bits).
+// (the same bits). The pass that forms them also sums the density and the stiffness
+// denominator (PairGradients::build), so that each pair's distance and kernel
+// are evaluated once a step, not in three passes over the rows.
 #pragma once
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
+#include "core/blowup.h"
 #include "sph/fluid/fluid_state.h"
 #include "sph/particles/particle_loops.h"
 
@@ -36,7 +41,13 @@ struct PairGradients {
   std::vector<std::size_t> offset, wall_offset;
   std::vector<Vec<Dim>> fluid, wall;
 
-  void build(const FluidState<Dim>& s) {
+  // The gradients of the rows of the last neighbour search, and in the same pass the density
+  // ρ_i = Σ_j m W_ij + Σ_b Ψ_b W_ib (seed Eq. (17), Akinci 2012 Eq. (5)) into s.fluid.rho and
+  // the stiffness denominator of each particle into `denominator`: the sums of
+  // FluidState::compute_density and of PressureTerms::stiffness_denominator term for term and
+  // in their order, so the same bits. For a box without periodic axes (the incompressible
+  // solvers refuse them). A non-finite density is a BlowUpError(step, "density").
+  void build(FluidState<Dim>& s, std::int64_t step, std::vector<double>& denominator) {
     const std::size_t n = s.fluid.size();
     const bool walls = s.boundary.size() > 0;
     offset.assign(n + 1, 0);
@@ -47,26 +58,51 @@ struct PairGradients {
     }
     fluid.resize(offset[n]);
     wall.resize(wall_offset[n]);
+    denominator.resize(n);
     const Kernel<Dim> w = s.w_density;
+    const double m = s.fluid.mass, w0 = w.value(0.0);
     const Vec<Dim>* x = s.fluid.x.data();
     const Vec<Dim>* xb = s.boundary.x.data();
+    const double* psi = s.boundary.psi.data();
+    double* rho_out = s.fluid.rho.data();
+    double* den = denominator.data();
+    std::vector<std::uint8_t> bad(chunk_count(n), 0);
     for_each_chunk(n, [&](std::size_t b, std::size_t e) {
+      bool chunk_bad = false;
       for (std::size_t i = b; i < e; ++i) {
         const Vec<Dim> xi = x[i];
         Vec<Dim>* g = fluid.data() + offset[i];
+        double sum = w0, sq = 0.0;
+        Vec<Dim> gsum{};
         for (std::uint32_t j : s.nbr.row(i)) {
           const Vec<Dim> rij = xi - x[j];
-          *g++ = w.gradient(rij, length(rij));
+          const double r = length(rij);
+          sum += w.value(r);
+          const Vec<Dim> gij = w.gradient(rij, r);
+          *g++ = gij;
+          const Vec<Dim> gj = gij * m;
+          gsum += gj;
+          sq += length_squared(gj);
         }
+        double rho = m * sum;
         if (walls) {
           Vec<Dim>* gb = wall.data() + wall_offset[i];
           for (std::uint32_t k : s.boundary_nbr.row(i)) {
             const Vec<Dim> rib = xi - xb[k];
-            *gb++ = w.gradient(rib, length(rib));
+            const double r = length(rib);
+            rho += psi[k] * w.value(r);
+            const Vec<Dim> gik = w.gradient(rib, r);
+            *gb++ = gik;
+            gsum += gik * psi[k];
           }
         }
+        rho_out[i] = rho;
+        den[i] = length_squared(gsum) + sq;
+        chunk_bad |= !std::isfinite(rho);
       }
+      bad[b / chunk_size(n)] = chunk_bad;
     });
+    if (any_set(bad)) throw BlowUpError(step, "density", "non-finite density");
   }
 };
 
