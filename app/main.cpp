@@ -335,13 +335,16 @@ int main(int argc, char** argv) {
     // loaded 2-core machine, a second worker only added its start-up time), each with
     // max(1, free cores / jobs) threads.
     // A worker's threads were chosen by its parent.
+    // The loops' pool learns the free cores too: a loop of more threads than that (a spec's own
+    // `threads`, say) waits passively (solvers/core/thread_pool.h).
     CoreUse use;
+    const bool sampled = (run->parsed() || golden->parsed()) && !options.worker;
     bool parallel_run = false;
-    if ((run->parsed() || golden->parsed()) && !options.worker) {
+    if (sampled) {
       use = sample_core_use();
+      ThreadPool::set_free_cores(use.free());
       if (run->parsed() && run->count("--jobs") == 0) jobs = use.free();
-      parallel_run = run->parsed() && jobs > 1 && only_case.empty() && options.only_artifact.empty();
-      options.threads = thread_count(options.threads, parallel_run ? jobs : 1, use);
+      if (!run->parsed()) options.threads = thread_count(options.threads, 1, use);
     }
     const SolverRegistry registry = make_registry();
     if (run->parsed()) {
@@ -354,6 +357,14 @@ int main(int argc, char** argv) {
           std::cerr << "error: no case labelled '" << only_case << "' (see `lumiflow plan`)\n";
           return 2;
         }
+      }
+      if (sampled) {
+        // No more jobs than cases: the others would only count against the threads' cores.
+        std::size_t cases = 0;
+        for (const auto& l : loaded) cases += l.cases.size();
+        jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), std::max<std::size_t>(cases, 1)));
+        parallel_run = jobs > 1 && only_case.empty() && options.only_artifact.empty();
+        options.threads = thread_count(options.threads, parallel_run ? jobs : 1, use);
       }
       const bool threads_given = run->count("--threads") > 0;
       RunSummary s;

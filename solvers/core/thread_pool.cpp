@@ -22,9 +22,15 @@ namespace {
 // with each other, where a spinning thread takes the core from the one it waits for.
 constexpr auto kWorkerSpin = std::chrono::microseconds(100);
 constexpr auto kCallerSpin = std::chrono::microseconds(50);
+// A job whose threads outnumber the free cores (set_free_cores) waits passively too: its
+// threads share a core, and a spinning one takes it from the one it waits for.
 std::atomic<bool> g_passive{false};
-std::chrono::nanoseconds worker_spin() { return g_passive.load(std::memory_order_relaxed) ? std::chrono::nanoseconds(0) : kWorkerSpin; }
-std::chrono::nanoseconds caller_spin() { return g_passive.load(std::memory_order_relaxed) ? std::chrono::nanoseconds(0) : kCallerSpin; }
+std::atomic<int> g_free_cores{INT_MAX};
+std::atomic<bool> g_job_passive{false};  // the last job's threads outnumber the free cores
+bool passive() { return g_passive.load(std::memory_order_relaxed) || g_job_passive.load(std::memory_order_relaxed); }
+bool outnumbers_free_cores(int threads) { return threads > g_free_cores.load(std::memory_order_relaxed); }
+std::chrono::nanoseconds worker_spin() { return passive() ? std::chrono::nanoseconds(0) : kWorkerSpin; }
+std::chrono::nanoseconds caller_spin() { return passive() ? std::chrono::nanoseconds(0) : kCallerSpin; }
 // How long a team waits for its workers to join before it starts without the others.
 constexpr auto kTeamFormation = std::chrono::microseconds(50);
 // A worker that holds a chunk when the scheduler takes its core away (another process wants
@@ -129,6 +135,7 @@ ThreadPool& ThreadPool::instance() {
 
 bool ThreadPool::stall_workers_for_testing(bool stall) { return g_stall.exchange(stall); }
 void ThreadPool::set_passive(bool passive) { g_passive.store(passive); }
+void ThreadPool::set_free_cores(int cores) { g_free_cores.store(cores > 0 ? cores : INT_MAX); }
 
 // Starts workers up to `workers`; returns how many of them there are (fewer when the system refuses
 // a thread: the loops then run on the threads it has).
@@ -311,6 +318,7 @@ void ThreadPool::run(std::ptrdiff_t chunks, int threads, ChunkFn fn, void* conte
   if (chunks <= 0) return;
   if (chunks >= std::ptrdiff_t{1} << 31) throw std::length_error("ThreadPool::run: more than 2^31 chunks");
   threads = static_cast<int>(std::min<std::ptrdiff_t>({threads, kMaxParticipants, chunks}));
+  if (threads > 1 && !tl_inside) g_job_passive.store(outnumbers_free_cores(threads), std::memory_order_relaxed);
   std::unique_lock lock(submit_, std::defer_lock);
   if (threads > 1 && !tl_inside && !backing_off() && lock.try_lock()) threads = ensure_workers(threads - 1) + 1;
   if (!lock.owns_lock() || threads == 1) {
@@ -340,7 +348,8 @@ void ThreadPool::run(std::ptrdiff_t chunks, int threads, ChunkFn fn, void* conte
 
 void ThreadPool::run_team(int threads, MemberFn f, void* context) {
   threads = std::min(threads, kMaxParticipants);
-  if (g_passive.load(std::memory_order_relaxed)) threads = 1;  // a team's members wait for each other
+  // A team's members wait for each other at its barriers.
+  if (g_passive.load(std::memory_order_relaxed) || outnumbers_free_cores(threads)) threads = 1;
   std::unique_lock lock(submit_, std::defer_lock);
   if (threads > 1 && !tl_inside && !backing_off() && lock.try_lock()) threads = ensure_workers(threads - 1) + 1;
   if (!lock.owns_lock() || threads == 1) {

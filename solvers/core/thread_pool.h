@@ -80,6 +80,11 @@ class ThreadPool {
   // spinning thread takes the core from the thread it waits for. Off by default.
   static void set_passive(bool passive);
 
+  // The cores no other process keeps busy, as the application sampled them (≤ 0: unknown, the
+  // default). A job of more threads than that waits passively and a team runs as one thread, as
+  // under set_passive, while jobs that fit keep spinning.
+  static void set_free_cores(int cores);
+
   // Test hook: while set, a worker that sees a new job sleeps until it is cleared before it
   // tries to join it (a worker whose core is taken). Returns the previous value.
   static bool stall_workers_for_testing(bool stall);

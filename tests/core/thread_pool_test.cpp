@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -209,6 +211,23 @@ TEST(ThreadPool, PassiveWaitingGivesTheSameResults) {
   EXPECT_EQ(std::memcmp(&spinning, &passive, sizeof passive), 0);
   for (const auto& h : hits) ASSERT_EQ(h.load(), 20);
   EXPECT_EQ(members, 1);
+}
+
+// A job of more threads than the free cores waits as a passive one does: the same results, and
+// its teams are one thread (a team of two forms on an idle machine otherwise).
+TEST(ThreadPool, JobsThatOutnumberTheFreeCoresWaitPassively) {
+  const double spinning = mixed_sum(2, 1000003);
+  ThreadPool::set_free_cores(1);
+  const double crowded = mixed_sum(2, 1000003);
+  int members = 0;
+  for (int round = 0; round < 20; ++round)
+    ThreadPool::instance().run_team(2, [](void* c, int, int nt) { *static_cast<int*>(c) = std::max(*static_cast<int*>(c), nt); },
+                                    &members);
+  ThreadPool::set_free_cores(0);
+  const double unknown = mixed_sum(2, 1000003);
+  EXPECT_EQ(members, 1);
+  EXPECT_EQ(std::memcmp(&spinning, &crowded, sizeof crowded), 0);
+  EXPECT_EQ(std::memcmp(&spinning, &unknown, sizeof unknown), 0);
 }
 
 }  // namespace
