@@ -13,26 +13,17 @@
 
 #include "core/read_file.h"
 #include "core/param_reader.h"
+#include "support/shell.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using lumiflow::Json;
 
-struct Result {
-  int status;
-  std::string output;  // stdout and stderr
-};
+using Result = lumiflow::testing::ShellResult;
+using lumiflow::testing::shell;
 
-Result lumiflow_cli(const std::string& args) {
-  const std::string cmd = std::string(LUMIFLOW_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result lumiflow_cli(const std::string& args) { return shell(std::string(LUMIFLOW_BINARY) + " " + args); }
 
 const fs::path kFresnel = fs::path(LUMIFLOW_SOURCE_DIR) / "experiments" / "render" / "fresnel.json";
 
@@ -60,12 +51,9 @@ TEST(Cli, AMissingFieldCodecsPluginIsNamedAtValidation) {
   Json spec = Json::parse(lumiflow::read_file(kFresnel));
   spec["outputs"]["fields"] = {"exr"};
   std::ofstream(d / "fresnel.json") << spec.dump();
-  FILE* pipe = popen(((d / "bin" / "lumiflow").string() + " validate " + (d / "fresnel.json").string() + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+  const Result r = shell((d / "bin" / "lumiflow").string() + " validate " + (d / "fresnel.json").string());
+  const std::string& out = r.output;
+  EXPECT_EQ(r.status, 2) << out;
   EXPECT_NE(out.find("/outputs/fields/0"), std::string::npos) << out;
   EXPECT_NE(out.find((d / "bin" / "liblumiflow_field_codecs.so").string() + ": no such file"), std::string::npos) << out;
   EXPECT_EQ(out.find("built without"), std::string::npos) << out;

@@ -15,25 +15,15 @@
 
 #include "core/param_reader.h"
 #include "core/read_file.h"
+#include "support/shell.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using lumiflow::Json;
 
-struct Result {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-Result shell(const std::string& cmd) {
-  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = lumiflow::testing::ShellResult;
+using lumiflow::testing::shell;
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("lumiflow_video_run_" + name + "_" + std::to_string(::getpid()));
