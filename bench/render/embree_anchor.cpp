@@ -152,18 +152,13 @@ std::int64_t lumiflow_rays(const Scene& s, const Camera& cam, std::vector<char>*
   }, hit);
 }
 
+// The camera rays as packets (camera_blocks.h); with `hit`, whether each pixel's ray hit.
 std::int64_t packet_rays(const ScenePackets<kPacketRays>& p, const Camera& cam, std::vector<char>* hit = nullptr) {
-  std::int64_t hits = 0;
-  camera_blocks<kPacketRays>(cam, kRes, [&](const Ray* rays, int n, const int* pixels) {
-    SurfaceHit h[kPacketRays];
-    bool found[kPacketRays];
-    p.intersect(rays, n, kTMin, kInfinity, h, found);
-    for (int i = 0; i < n; ++i) {
-      hits += found[i];
-      if (hit) (*hit)[std::size_t(pixels[i])] = found[i];
-    }
-  });
-  return hits;
+  if (!hit) return trace_camera_packets(p, cam, kRes);
+  std::vector<SurfaceHit> hits(hit->size());
+  const std::int64_t n = trace_camera_packets(p, cam, kRes, hits.data());
+  for (std::size_t i = 0; i < hits.size(); ++i) (*hit)[i] = hits[i].primitive >= 0;
+  return n;
 }
 
 // The ray sets of the incoherent anchor: the same rays for both tracers.
